@@ -1,0 +1,31 @@
+// The estimator interface. An estimator sees a scene, the capture geometry and one scan point's
+// film row; it never parses anything. `render_point` adds the SUM of `samples` independent
+// estimates of every bin's integral (CONVENTIONS.md: bin k holds the integral of the signal over
+// its interval) to `row`; the renderer divides by the total sample count. All randomness comes
+// from `rng`, which the renderer seeds per (pass, scan point).
+#pragma once
+
+#include <memory>
+
+#include "ellipsis/core/render_config.h"
+#include "ellipsis/core/rng.h"
+#include "ellipsis/render/capture_geometry.h"
+
+namespace ellipsis {
+
+struct Scene;
+class EmbreeScene;
+
+class Estimator {
+ public:
+  virtual ~Estimator() = default;
+  virtual const char* name() const = 0;
+  virtual void render_point(std::size_t point, long long samples, Pcg32& rng, double* row) const = 0;
+};
+
+// Cosine-weighted path tracing from each scan point (3-bounce paths s -> x -> s).
+std::unique_ptr<Estimator> make_pathtrace_estimator(const Scene& scene,
+                                                    const EmbreeScene& rays,
+                                                    const CaptureGeometry& geometry);
+
+}  // namespace ellipsis

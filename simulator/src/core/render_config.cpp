@@ -1,0 +1,261 @@
+// Parsing of the render config: every key's default and valid range is written here, next to
+// where it is read (CONVENTIONS.md "Configuration" lists the contract keys).
+#include "ellipsis/core/render_config.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cstdlib>
+
+namespace ellipsis {
+
+const char* to_string(ShapeKind kind) {
+  switch (kind) {
+    case ShapeKind::Quad: return "quad";
+    case ShapeKind::Disk: return "disk";
+    case ShapeKind::Box: return "box";
+    case ShapeKind::Sphere: return "sphere";
+    case ShapeKind::Mesh: return "mesh";
+  }
+  return "?";
+}
+
+const char* to_string(RenderMethod method) {
+  switch (method) {
+    case RenderMethod::Ellipsoidal: return "ellipsoidal";
+    case RenderMethod::Pathtrace: return "pathtrace";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr double kHuge = 1e6;  // metres: bound on any length, to reject typos like 1e30
+
+ObjectConfig parse_object(const ConfigNode& n) {
+  n.expect_keys({"shape", "size", "mesh", "position", "rotation", "scale", "albedo",
+                 "tessellation"});
+  ObjectConfig o;
+  o.where = n.location();
+  if (!n.has("shape")) n.fail("missing key 'shape' (quad | disk | box | sphere | mesh)");
+  const std::string shape = n.get_choice("shape", "quad", {"quad", "disk", "box", "sphere", "mesh"});
+  o.shape = shape == "quad"   ? ShapeKind::Quad
+            : shape == "disk" ? ShapeKind::Disk
+            : shape == "box"  ? ShapeKind::Box
+            : shape == "sphere" ? ShapeKind::Sphere
+                                : ShapeKind::Mesh;
+  // size: quad [w, h] (default [0.5, 0.5]); disk radius (0.25); box [x, y, z] ([0.3]*3);
+  // sphere radius (0.2). Unused (and rejected) for meshes, which take `scale`.
+  std::size_t want = 0;
+  switch (o.shape) {
+    case ShapeKind::Quad: o.size = {0.5, 0.5}; want = 2; break;
+    case ShapeKind::Disk: o.size = {0.25}; want = 1; break;
+    case ShapeKind::Box: o.size = {0.3, 0.3, 0.3}; want = 3; break;
+    case ShapeKind::Sphere: o.size = {0.2}; want = 1; break;
+    case ShapeKind::Mesh: want = 0; break;
+  }
+  const ConfigNode size = n.child("size");
+  if (size.defined()) {
+    if (want == 0) size.fail("a mesh takes 'scale', not 'size'");
+    o.size = size.as_doubles();
+    if (o.size.size() != want)
+      size.fail(fmt::format("a {} takes {} size value{}", shape, want, want > 1 ? "s" : ""));
+    for (double s : o.size)
+      if (!(s > 0.0 && s < kHuge)) size.fail(fmt::format("sizes must be in (0, {}) m", kHuge));
+  }
+  if (o.shape == ShapeKind::Mesh) {
+    if (!n.has("mesh")) n.fail("shape 'mesh' needs a 'mesh' file (OBJ or PLY)");
+    o.mesh = n.get_path("mesh", {});
+  } else if (n.has("mesh")) {
+    n.child("mesh").fail("'mesh' is only valid with shape: mesh");
+  }
+  o.position = n.get_doubles<3>("position", {0.0, 0.0, 0.5});
+  for (double p : o.position)
+    if (std::abs(p) > kHuge) n.child("position").fail("position out of range");
+  o.rotation = n.get_doubles<3>("rotation", {0.0, 0.0, 0.0});
+  o.scale = n.get_double("scale", 1.0, 1e-9, kHuge);
+  if (!(o.scale > 0)) n.child("scale").fail("scale must be > 0");
+  o.albedo = n.get_double("albedo", 0.8, 0.0, 1.0);
+  // tessellation: disk rim segments (default 64, >= 8) or sphere subdivision level of an
+  // icosahedron (default 4 = 5120 triangles, 0..7).
+  if (o.shape == ShapeKind::Disk) o.tessellation = int(n.get_int("tessellation", 64, 8, 1 << 16));
+  else if (o.shape == ShapeKind::Sphere) o.tessellation = int(n.get_int("tessellation", 4, 0, 7));
+  else if (n.has("tessellation")) n.child("tessellation").fail("only disks and spheres take 'tessellation'");
+  return o;
+}
+
+}  // namespace
+
+RenderConfig parse_render_config(const ConfigNode& root) {
+  root.expect_keys({"scene", "wall", "capture", "time", "render", "output", "ground_truth"});
+  RenderConfig c;
+  c.source = root.document().name();
+
+  const ConfigNode scene = root.child("scene");
+  scene.expect_keys({"objects"});
+  const ConfigNode objects = scene.child("objects");
+  if (objects.defined()) {
+    if (!objects.is_sequence()) objects.fail("expected a list of objects");
+    for (std::size_t i = 0; i < objects.size(); ++i) c.objects.push_back(parse_object(objects.element(i)));
+  }
+
+  const ConfigNode wall = root.child("wall");
+  wall.expect_keys({"size", "albedo"});
+  c.wall.size = wall.get_doubles<2>("size", {2.0, 2.0});
+  for (double s : c.wall.size)
+    if (!(s > 0 && s < kHuge)) wall.child("size").fail("wall sizes must be > 0");
+  c.wall.albedo = wall.get_double("albedo", 1.0, 0.0, 1.0);
+
+  const ConfigNode cap = root.child("capture");
+  cap.expect_keys({"mode", "grid", "extent", "laser_position", "sensor_position"});
+  c.capture.mode = cap.get_choice("mode", "confocal", {"confocal", "exhaustive"});
+  if (c.capture.mode != "confocal")
+    cap.child("mode").fail("only confocal captures are implemented so far");
+  const auto grid = cap.get_ints<2>("grid", {64, 64}, 1, 4096);
+  c.capture.grid = {int(grid[0]), int(grid[1])};
+  c.capture.extent = cap.get_doubles<2>("extent", {1.0, 1.0});
+  for (int i = 0; i < 2; ++i) {
+    if (!(c.capture.extent[i] > 0)) cap.child("extent").fail("extent must be > 0");
+    if (c.capture.extent[i] > c.wall.size[i] * (1 + 1e-12))
+      cap.child("extent").fail(fmt::format("the scan extent ({} m) exceeds the wall ({} m)",
+                                           c.capture.extent[i], c.wall.size[i]));
+  }
+  c.capture.laser_position = cap.get_doubles<3>("laser_position", {-0.5, 0.0, 0.25});
+  c.capture.sensor_position = cap.get_doubles<3>("sensor_position", {-0.5, 0.0, 0.25});
+
+  const ConfigNode time = root.child("time");
+  time.expect_keys({"bins", "bin_width", "start", "include_device_legs"});
+  c.time.bins = int(time.get_int("bins", 512, 1, 1 << 20));
+  c.time.bin_width = time.get_double("bin_width", 0.01, 0.0, 1e3);
+  if (!(c.time.bin_width > 0)) time.child("bin_width").fail("bin_width must be > 0");
+  c.time.start = time.get_double("start", 0.0, 0.0, kHuge);
+  c.time.include_device_legs = time.get_bool("include_device_legs", false);
+
+  const ConfigNode render = root.child("render");
+  render.expect_keys({"method", "samples", "time_budget", "seed", "visibility"});
+  c.render.method = render.get_choice("method", "ellipsoidal", {"ellipsoidal", "pathtrace"}) ==
+                            "pathtrace"
+                        ? RenderMethod::Pathtrace
+                        : RenderMethod::Ellipsoidal;
+  c.render.samples = render.get_int("samples", 64, 1, 1LL << 40);
+  c.render.time_budget = render.get_double("time_budget", 0.0, 0.0, 1e7);
+  c.render.seed = (unsigned long long)render.get_int("seed", 0, 0, (1LL << 62));
+  c.render.visibility = render.get_bool("visibility", true);
+
+  const ConfigNode output = root.child("output");
+  output.expect_keys({"path", "previews"});
+  c.output.path = output.get_path("path", "out/render.h5");
+  c.output.previews = output.get_bool("previews", true);
+
+  const ConfigNode gt = root.child("ground_truth");
+  gt.expect_keys({"enabled", "resolution", "extent"});
+  c.ground_truth.enabled = gt.get_bool("enabled", true);
+  const auto res = gt.get_ints<2>("resolution", {256, 256}, 1, 8192);
+  c.ground_truth.resolution = {int(res[0]), int(res[1])};
+  c.ground_truth.extent = gt.get_doubles<2>("extent", {c.capture.extent[0], c.capture.extent[1]});
+  for (double e : c.ground_truth.extent)
+    if (!(e > 0)) gt.child("extent").fail("extent must be > 0");
+  return c;
+}
+
+RenderConfig load_render_config(const std::filesystem::path& path,
+                                const std::vector<std::string>& overrides) {
+  auto doc = ConfigDocument::load_file(path);
+  for (const auto& o : overrides) doc->apply_override(o);
+  return parse_render_config(ConfigNode::root(doc));
+}
+
+std::filesystem::path default_config_path() {
+  if (const char* dir = std::getenv("ELLIPSIS_CONFIG_DIR")) return std::filesystem::path(dir) / "default.yaml";
+  return std::filesystem::path(ELLIPSIS_CONFIG_DIR) / "default.yaml";
+}
+
+RenderConfig default_render_config(const std::vector<std::string>& overrides) {
+  const auto path = default_config_path();
+  auto doc = ConfigDocument::load_file(path);
+  for (const auto& o : overrides) doc->apply_override(o);
+  // Meshes resolve against the config's directory; the output against the working directory.
+  const ConfigNode root = ConfigNode::root(doc);
+  RenderConfig c = parse_render_config(root);
+  const ConfigNode out = root.child("output").child("path");
+  c.output.path = out.defined() ? std::filesystem::path(out.as_string()) : "out/render.h5";
+  if (c.output.path.is_relative()) c.output.path = std::filesystem::current_path() / c.output.path;
+  c.source = "<built-in default: " + path.string() + ">";
+  return c;
+}
+
+namespace {
+template <class T, std::size_t N>
+void emit_seq(YAML::Emitter& e, const std::array<T, N>& a) {
+  e << YAML::Flow << YAML::BeginSeq;
+  for (const T& v : a) e << v;
+  e << YAML::EndSeq;
+}
+}  // namespace
+
+std::string to_yaml(const RenderConfig& c) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << YAML::BeginMap;
+  e << YAML::Key << "scene" << YAML::Value << YAML::BeginMap << YAML::Key << "objects"
+    << YAML::Value << YAML::BeginSeq;
+  for (const auto& o : c.objects) {
+    e << YAML::BeginMap;
+    e << YAML::Key << "shape" << YAML::Value << to_string(o.shape);
+    if (o.shape == ShapeKind::Mesh) {
+      e << YAML::Key << "mesh" << YAML::Value << o.mesh.string();
+    } else {
+      e << YAML::Key << "size" << YAML::Value << YAML::Flow << o.size;
+    }
+    e << YAML::Key << "position" << YAML::Value;
+    emit_seq(e, o.position);
+    e << YAML::Key << "rotation" << YAML::Value;
+    emit_seq(e, o.rotation);
+    e << YAML::Key << "scale" << YAML::Value << o.scale;
+    e << YAML::Key << "albedo" << YAML::Value << o.albedo;
+    if (o.tessellation > 0) e << YAML::Key << "tessellation" << YAML::Value << o.tessellation;
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq << YAML::EndMap;
+  e << YAML::Key << "wall" << YAML::Value << YAML::BeginMap << YAML::Key << "size" << YAML::Value;
+  emit_seq(e, c.wall.size);
+  e << YAML::Key << "albedo" << YAML::Value << c.wall.albedo << YAML::EndMap;
+  e << YAML::Key << "capture" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "mode" << YAML::Value << c.capture.mode;
+  e << YAML::Key << "grid" << YAML::Value;
+  emit_seq(e, c.capture.grid);
+  e << YAML::Key << "extent" << YAML::Value;
+  emit_seq(e, c.capture.extent);
+  e << YAML::Key << "laser_position" << YAML::Value;
+  emit_seq(e, c.capture.laser_position);
+  e << YAML::Key << "sensor_position" << YAML::Value;
+  emit_seq(e, c.capture.sensor_position);
+  e << YAML::EndMap;
+  e << YAML::Key << "time" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "bins" << YAML::Value << c.time.bins;
+  e << YAML::Key << "bin_width" << YAML::Value << c.time.bin_width;
+  e << YAML::Key << "start" << YAML::Value << c.time.start;
+  e << YAML::Key << "include_device_legs" << YAML::Value << c.time.include_device_legs;
+  e << YAML::EndMap;
+  e << YAML::Key << "render" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "method" << YAML::Value << to_string(c.render.method);
+  e << YAML::Key << "samples" << YAML::Value << c.render.samples;
+  e << YAML::Key << "time_budget" << YAML::Value << c.render.time_budget;
+  e << YAML::Key << "seed" << YAML::Value << c.render.seed;
+  e << YAML::Key << "visibility" << YAML::Value << c.render.visibility;
+  e << YAML::EndMap;
+  e << YAML::Key << "output" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "path" << YAML::Value << c.output.path.string();
+  e << YAML::Key << "previews" << YAML::Value << c.output.previews << YAML::EndMap;
+  e << YAML::Key << "ground_truth" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "enabled" << YAML::Value << c.ground_truth.enabled;
+  e << YAML::Key << "resolution" << YAML::Value;
+  emit_seq(e, c.ground_truth.resolution);
+  e << YAML::Key << "extent" << YAML::Value;
+  emit_seq(e, c.ground_truth.extent);
+  e << YAML::EndMap;
+  e << YAML::EndMap;
+  return e.c_str();
+}
+
+}  // namespace ellipsis

@@ -1,0 +1,99 @@
+#include "ellipsis/scene/embree_scene.h"
+
+#include <embree3/rtcore.h>
+#include <fmt/format.h>
+
+#include <limits>
+
+#include "ellipsis/core/error.h"
+
+namespace ellipsis {
+
+struct EmbreeScene::Impl {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  bool empty = true;
+};
+
+EmbreeScene::EmbreeScene(const Scene& scene) : m_impl(std::make_unique<Impl>()) {
+  m_impl->device = rtcNewDevice("threads=1");  // building is cheap; queries run on our threads
+  if (!m_impl->device) throw RuntimeError("Embree: cannot create a device");
+  m_impl->scene = rtcNewScene(m_impl->device);
+  rtcSetSceneFlags(m_impl->scene, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(m_impl->scene, RTC_BUILD_QUALITY_HIGH);
+  if (scene.triangle_count() > 0) {
+    RTCGeometry geom = rtcNewGeometry(m_impl->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), scene.vertices.size()));
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), scene.faces.size()));
+    if (!v || !idx) throw RuntimeError("Embree: cannot allocate geometry buffers");
+    for (std::size_t i = 0; i < scene.vertices.size(); ++i)
+      for (int k = 0; k < 3; ++k) v[3 * i + k] = float(scene.vertices[i][k]);
+    for (std::size_t f = 0; f < scene.faces.size(); ++f)
+      for (int k = 0; k < 3; ++k) idx[3 * f + k] = scene.faces[f][k];
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(m_impl->scene, geom);
+    rtcReleaseGeometry(geom);
+    m_impl->empty = false;
+  }
+  rtcCommitScene(m_impl->scene);
+  if (rtcGetDeviceError(m_impl->device) != RTC_ERROR_NONE)
+    throw RuntimeError("Embree: scene build failed");
+}
+
+EmbreeScene::~EmbreeScene() {
+  if (m_impl->scene) rtcReleaseScene(m_impl->scene);
+  if (m_impl->device) rtcReleaseDevice(m_impl->device);
+}
+
+RayHit EmbreeScene::intersect(const Vec3& origin, const Vec3& dir, double tnear,
+                              double tfar) const {
+  RayHit out;
+  if (m_impl->empty) return out;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh{};
+  rh.ray.org_x = float(origin.x());
+  rh.ray.org_y = float(origin.y());
+  rh.ray.org_z = float(origin.z());
+  rh.ray.dir_x = float(dir.x());
+  rh.ray.dir_y = float(dir.y());
+  rh.ray.dir_z = float(dir.z());
+  rh.ray.tnear = float(tnear);
+  rh.ray.tfar = std::isfinite(tfar) ? float(tfar) : std::numeric_limits<float>::infinity();
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(m_impl->scene, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return out;
+  out.hit = true;
+  out.t = rh.ray.tfar;
+  out.face = rh.hit.primID;
+  return out;
+}
+
+bool EmbreeScene::visible(const Vec3& from, const Vec3& to) const {
+  if (m_impl->empty) return true;
+  const Vec3 d = to - from;
+  const double len = d.norm();
+  if (!(len > 0)) return true;
+  const Vec3 dir = d / len;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRay ray{};
+  ray.org_x = float(from.x());
+  ray.org_y = float(from.y());
+  ray.org_z = float(from.z());
+  ray.dir_x = float(dir.x());
+  ray.dir_y = float(dir.y());
+  ray.dir_z = float(dir.z());
+  ray.tnear = float(1e-4 * len);
+  ray.tfar = float((1.0 - 1e-4) * len);
+  ray.mask = 0xFFFFFFFFu;
+  ray.flags = 0;
+  rtcOccluded1(m_impl->scene, &context, &ray);
+  return ray.tfar >= 0.0f;  // Embree sets tfar = -inf when occluded
+}
+
+}  // namespace ellipsis

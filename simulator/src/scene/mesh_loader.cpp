@@ -1,0 +1,120 @@
+#include "ellipsis/scene/mesh_loader.h"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <fmt/format.h>
+
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+
+namespace ellipsis {
+
+namespace {
+
+[[noreturn]] void mesh_error(const std::filesystem::path& path, const SourceLocation& by,
+                             const std::string& what) {
+  throw InputError({path.string()},
+                   fmt::format("{} (mesh requested at {})", what, by.str()));
+}
+
+// Assimp accepts some malformed OBJ face indices silently (clamping or dropping them), so the
+// OBJ face records are checked against the vertex count first: an out-of-range index is an
+// error, not a silently different mesh.
+void check_obj_records(const std::filesystem::path& path, const SourceLocation& by) {
+  std::ifstream in(path);
+  std::string line;
+  long long vertices = 0;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.size() > 1 && line[0] == 'v' && (line[1] == ' ' || line[1] == '\t')) {
+      ++vertices;
+      // strtod reads "nan" and "inf" (which assimp's own parser may turn into other numbers).
+      const char* c = line.c_str() + 1;
+      for (int k = 0; k < 3; ++k) {
+        char* end = nullptr;
+        const double value = std::strtod(c, &end);
+        if (end == c)
+          throw InputError({path.string(), line_no, 0},
+                           fmt::format("vertex {} has fewer than 3 coordinates (mesh requested at {})",
+                                       vertices, by.str()));
+        if (!std::isfinite(value))
+          throw InputError({path.string(), line_no, int(c - line.c_str()) + 1},
+                           fmt::format("vertex {} is not finite (mesh requested at {})", vertices, by.str()));
+        c = end;
+      }
+    } else if (line.size() > 1 && line[0] == 'f' && (line[1] == ' ' || line[1] == '\t')) {
+      std::size_t pos = 1;
+      while (pos < line.size()) {
+        while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t' || line[pos] == '\r')) ++pos;
+        if (pos >= line.size()) break;
+        std::size_t end = line.find_first_of(" \t\r", pos);
+        const std::string token = line.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+        pos = end == std::string::npos ? line.size() : end;
+        const std::string first = token.substr(0, token.find('/'));
+        long long idx = 0;
+        try {
+          std::size_t used = 0;
+          idx = std::stoll(first, &used);
+          if (used != first.size()) throw std::invalid_argument(first);
+        } catch (const std::exception&) {
+          throw InputError({path.string(), line_no, 0},
+                           fmt::format("malformed face index '{}' (mesh requested at {})", token, by.str()));
+        }
+        const long long resolved = idx < 0 ? vertices + idx + 1 : idx;
+        if (idx == 0 || resolved < 1 || resolved > vertices)
+          throw InputError({path.string(), line_no, 0},
+                           fmt::format("face index {} out of range (1..{} vertices defined so far) "
+                                       "(mesh requested at {})", idx, vertices, by.str()));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+TriangleMesh load_mesh(const std::filesystem::path& path, const SourceLocation& requested_by) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) mesh_error(path, requested_by, "mesh file not found");
+  std::string ext = path.extension().string();
+  for (char& ch : ext) ch = char(std::tolower((unsigned char)ch));
+  if (ext != ".obj" && ext != ".ply")
+    mesh_error(path, requested_by, "unsupported mesh format (use .obj or .ply)");
+  if (ext == ".obj") check_obj_records(path, requested_by);
+
+  Assimp::Importer importer;
+  // Triangulate polygons; keep vertices as they are (no welding, no degenerate removal: we count
+  // and drop zero-area triangles ourselves, with a warning).
+  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate);
+  if (!scene || !scene->mRootNode)
+    mesh_error(path, requested_by, fmt::format("cannot read mesh: {}", importer.GetErrorString()));
+
+  TriangleMesh mesh;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* am = scene->mMeshes[m];
+    const auto base = std::uint32_t(mesh.vertices.size());
+    for (unsigned v = 0; v < am->mNumVertices; ++v) {
+      const aiVector3D& p = am->mVertices[v];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        mesh_error(path, requested_by, fmt::format("vertex {} is not finite ({}, {}, {})", v, p.x, p.y, p.z));
+      mesh.vertices.emplace_back(p.x, p.y, p.z);
+    }
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      const aiFace& face = am->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines carry no area
+      std::array<std::uint32_t, 3> tri{};
+      for (int k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= am->mNumVertices)
+          mesh_error(path, requested_by, fmt::format("face {} has index {} out of range", f, face.mIndices[k]));
+        tri[k] = base + face.mIndices[k];
+      }
+      mesh.faces.push_back(tri);
+    }
+  }
+  if (mesh.faces.empty()) mesh_error(path, requested_by, "mesh has no triangle faces");
+  return mesh;
+}
+
+}  // namespace ellipsis

@@ -1,0 +1,168 @@
+// Scenes: shapes (exact areas and placement), the rotation convention, mesh loading (OBJ, PLY)
+// and its failures, zero-area triangles, Embree ray queries.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "ellipsis/scene/embree_scene.h"
+#include "ellipsis/scene/mesh_loader.h"
+#include "ellipsis/scene/scene.h"
+#include "ellipsis/scene/shapes.h"
+
+namespace ellipsis {
+namespace {
+
+double area(const TriangleMesh& m) {
+  double a = 0;
+  for (const auto& f : m.faces) a += Triangle{m.vertices[f[0]], m.vertices[f[1]], m.vertices[f[2]]}.area();
+  return a;
+}
+
+RenderConfig parse(const std::string& text, const std::filesystem::path& base = {}) {
+  auto doc = ConfigDocument::load_string(text, "scene.yaml");
+  if (!base.empty()) doc->set_base_dir(base);
+  return parse_render_config(ConfigNode::root(doc));
+}
+
+std::filesystem::path temp_dir() {
+  const auto d = std::filesystem::temp_directory_path() / "ellipsis_test_scene";
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+TEST(Shapes, ExactAreas) {
+  EXPECT_NEAR(area(make_quad(0.3, 0.7)), 0.21, 1e-15);
+  EXPECT_NEAR(area(make_box(0.1, 0.2, 0.3)), 2 * (0.02 + 0.03 + 0.06), 1e-15);
+  const int n = 64;
+  EXPECT_NEAR(area(make_disk(0.5, n)), 0.5 * n * 0.25 * std::sin(2 * std::numbers::pi / n), 1e-14);
+  // Icosphere area converges to 4 pi r^2 from below.
+  const double a3 = area(make_sphere(1.0, 3)), a5 = area(make_sphere(1.0, 5));
+  EXPECT_LT(a3, a5);
+  EXPECT_LT(a5, 4 * std::numbers::pi);
+  EXPECT_NEAR(a5, 4 * std::numbers::pi, 4 * std::numbers::pi * 2e-3);
+  EXPECT_EQ(make_sphere(1.0, 2).faces.size(), 20u * 16u);
+}
+
+TEST(Shapes, RotationConventionIsRzRyRx) {
+  // Rz(90) maps x to y; Ry(90) maps z to x; Rx(90) maps y to z. R = Rz Ry Rx applies Rx first.
+  const Eigen::Matrix3d r = rotation_matrix({90, 0, 0});
+  EXPECT_NEAR((r * Vec3::UnitY() - Vec3::UnitZ()).norm(), 0, 1e-15);
+  EXPECT_NEAR((rotation_matrix({0, 90, 0}) * Vec3::UnitZ() - Vec3::UnitX()).norm(), 0, 1e-15);
+  EXPECT_NEAR((rotation_matrix({0, 0, 90}) * Vec3::UnitX() - Vec3::UnitY()).norm(), 0, 1e-15);
+  const Eigen::Matrix3d all = rotation_matrix({90, 90, 0});
+  // Rx(90) y -> z, then Ry(90) z -> x.
+  EXPECT_NEAR((all * Vec3::UnitY() - Vec3::UnitX()).norm(), 0, 1e-15);
+}
+
+TEST(Scene, QuadFacesTheWallWithContractCorners) {
+  const Scene s = build_scene(parse("scene: {objects: [{shape: quad, size: [0.4, 0.2], position: [0.1, 0.2, 0.5]}]}"));
+  ASSERT_EQ(s.triangle_count(), 2u);
+  for (const Vec3& v : s.vertices) {
+    EXPECT_NEAR(v.z(), 0.5, 1e-15);
+    EXPECT_NEAR(std::abs(v.x() - 0.1), 0.2, 1e-15);
+    EXPECT_NEAR(std::abs(v.y() - 0.2), 0.1, 1e-15);
+  }
+  EXPECT_NEAR(std::abs(s.triangle(0).normal().z()), 1.0, 1e-15);
+  EXPECT_DOUBLE_EQ(s.albedo[0], 0.8);
+}
+
+TEST(Scene, ObjectBehindTheWallIsAnError) {
+  const RenderConfig c = parse("scene: {objects: [{shape: quad, size: [1, 1], position: [0, 0, 0.2], rotation: [60, 0, 0]}]}");
+  try {
+    build_scene(c);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("scene.yaml:1:"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Mesh, ObjAndPlyLoadTheSameTriangles) {
+  const auto d = temp_dir();
+  std::ofstream(d / "t.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n";
+  std::ofstream(d / "t.ply") << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n"
+                                "property float y\nproperty float z\nelement face 2\n"
+                                "property list uchar int vertex_indices\nend_header\n"
+                                "0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 3 2\n";
+  const TriangleMesh a = load_mesh(d / "t.obj", {"test"});
+  const TriangleMesh b = load_mesh(d / "t.ply", {"test"});
+  ASSERT_EQ(a.faces.size(), 2u);
+  ASSERT_EQ(b.faces.size(), 2u);
+  EXPECT_NEAR(area(a), 1.0, 1e-12);
+  EXPECT_NEAR(area(b), 1.0, 1e-12);
+}
+
+TEST(Mesh, ShippedBunnyLoads) {
+  const TriangleMesh m = load_mesh(std::filesystem::path(ELLIPSIS_SOURCE_DIR) / "configs/meshes/bunny.obj", {"test"});
+  EXPECT_EQ(m.faces.size(), 3674u);
+  const auto b = m.bounds();
+  EXPECT_NEAR(b[1].y() - b[0].y(), 9.658, 1e-2);
+}
+
+void expect_mesh_error(const std::string& name, const std::string& content, const std::string& needle) {
+  const auto path = temp_dir() / name;
+  if (!content.empty()) std::ofstream(path) << content;
+  try {
+    load_mesh(path, {"cfg.yaml", 3, 7});
+    FAIL() << "expected InputError for " << name;
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path.string()), std::string::npos) << msg;
+    EXPECT_NE(msg.find("cfg.yaml:3:7"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(needle), std::string::npos) << msg;
+  }
+}
+
+TEST(Mesh, BrokenMeshesAreLocatedErrors) {
+  expect_mesh_error("missing.obj", "", "not found");
+  expect_mesh_error("nofaces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", "no triangle faces");
+  expect_mesh_error("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "not finite");
+  expect_mesh_error("inf.obj", "v 0 0 0\nv 1 inf 0\nv 0 1 0\nf 1 2 3\n", "not finite");
+  expect_mesh_error("badindex.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n", "out of range");
+  expect_mesh_error("garbage.ply", "ply\nthis is not a ply file\n", "cannot read mesh");
+  expect_mesh_error("mesh.stl", "solid x\nendsolid x\n", "unsupported");
+}
+
+TEST(Scene, ZeroAreaTrianglesAreDroppedWithOneWarning) {
+  const auto d = temp_dir();
+  std::ofstream(d / "degenerate.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\n"
+                                         "f 1 2 3\nf 1 2 4\nf 1 1 3\n";
+  const Scene s = build_scene(parse("scene: {objects: [{shape: mesh, mesh: degenerate.obj, position: [0, 0, 1]}]}", d));
+  EXPECT_EQ(s.triangle_count(), 1u);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("dropped 2 zero-area triangles"), std::string::npos) << s.warnings[0];
+}
+
+TEST(Scene, MeshIsCentredScaledRotatedAndPlaced) {
+  const auto d = temp_dir();
+  std::ofstream(d / "tri.obj") << "v 10 10 10\nv 12 10 10\nv 10 14 10\n" "f 1 2 3\n";
+  const Scene s = build_scene(parse("scene: {objects: [{shape: mesh, mesh: tri.obj, scale: 0.5, rotation: [0, 0, 90], position: [0, 0, 1]}]}", d));
+  // Centre (11, 12, 10) -> origin; scale 0.5; Rz(90): (x, y) -> (-y, x); then + (0, 0, 1).
+  EXPECT_NEAR((s.vertices[0] - Vec3(1.0, -0.5, 1.0)).norm(), 0, 1e-14);
+  EXPECT_NEAR((s.vertices[1] - Vec3(1.0, 0.5, 1.0)).norm(), 0, 1e-14);
+  EXPECT_NEAR((s.vertices[2] - Vec3(-1.0, -0.5, 1.0)).norm(), 0, 1e-14);
+}
+
+TEST(Embree, IntersectAndVisibility) {
+  const Scene s = build_scene(parse("scene: {objects: [{shape: quad, size: [1, 1], position: [0, 0, 1]},"
+                                    "{shape: quad, size: [0.2, 0.2], position: [0, 0, 0.5]}]}"));
+  const EmbreeScene rays(s);
+  const RayHit h = rays.intersect(Vec3(0.3, 0.3, 0), Vec3::UnitZ());
+  ASSERT_TRUE(h.hit);
+  EXPECT_NEAR(h.t, 1.0, 1e-6);
+  EXPECT_EQ(s.object[h.face], 0u);
+  const RayHit h2 = rays.intersect(Vec3(0.0, 0.0, 0), Vec3::UnitZ());
+  ASSERT_TRUE(h2.hit);
+  EXPECT_NEAR(h2.t, 0.5, 1e-6);
+  EXPECT_FALSE(rays.intersect(Vec3(0.8, 0, 0), Vec3::UnitZ()).hit);
+  // A point on the back quad is hidden behind the small one from the centre, visible off-axis.
+  EXPECT_FALSE(rays.visible(Vec3(0, 0, 0), Vec3(0, 0, 1)));
+  EXPECT_TRUE(rays.visible(Vec3(0.3, 0, 0), Vec3(0.3, 0, 1)));
+  // End points on surfaces do not occlude themselves.
+  EXPECT_TRUE(rays.visible(Vec3(0.05, 0.05, 0.5), Vec3(0.4, 0.4, 1.0)));
+}
+
+}  // namespace
+}  // namespace ellipsis
