@@ -1,0 +1,67 @@
+// Shared helpers of the io tests: a per-test scratch directory and small deterministic captures.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include "ellipsis/io/capture.h"
+
+namespace ellipsis::test {
+
+class ScratchDir : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    m_dir = std::filesystem::temp_directory_path() /
+            ("ellipsis_io_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
+             std::to_string(getpid()));
+    std::filesystem::remove_all(m_dir);
+    std::filesystem::create_directories(m_dir);
+  }
+  void TearDown() override { std::filesystem::remove_all(m_dir); }
+  const std::filesystem::path& dir() const { return m_dir; }
+  // Entries of the scratch directory (to check that no temporary file is left behind).
+  std::size_t entries(const std::filesystem::path& d) const {
+    std::size_t n = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(d)) ++n;
+    return n;
+  }
+  std::size_t entries() const { return entries(m_dir); }
+
+ private:
+  std::filesystem::path m_dir;
+};
+
+// A confocal capture on the default wall, non-square so that transposes show, with values that
+// differ in every bin (and sub-normal-free floats with full mantissas).
+inline Capture make_capture(int nx = 5, int ny = 3, int bins = 7, unsigned seed = 1) {
+  Capture c;
+  c.resize(nx, ny, bins);
+  set_planar_grid(c, 1.0, 0.6);
+  c.delta_t = 0.005;
+  c.t_start = 0.125;
+  c.laser_xyz = Vec3(-0.5, 0.0, 0.25);
+  c.sensor_xyz = Vec3(-0.4, 0.1, 0.3);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (float& v : c.H) v = u(rng) * 1e-3f;
+  c.scene_info = "scene:\n  objects:\n    - shape: quad\n      albedo: 0.8\nnote: \"größe µm\"\n";
+  return c;
+}
+
+inline void write_text(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+}  // namespace ellipsis::test
