@@ -1,0 +1,61 @@
+// "Every triangle whose path-length range for (f1, f2) meets [tau0, tau1]" (issue 3, item 6).
+//
+// A PathLengthQuery is bound to one BVH and one foci pair at a time; per foci pair it caches the
+// bounds of every node and the exact range of every triangle it has touched (epoch stamps, so
+// switching foci costs O(1)), which is what makes the many time-bin queries of one scan point
+// cheap. After the first use it allocates nothing as long as the output vector keeps its
+// capacity. Not thread-safe: use one query object per thread (the BVH itself is shared,
+// read-only).
+//
+// Node test: the cheap box bounds [dist(f1,B) + dist(f2,B), far(f1,B) + far(f2,B)] (exact for
+// the confocal sphere, conservative otherwise); leaf test: the exact triangle range. Both are
+// widened by a relative margin of 1e-12 of the scene scale, so rounding never loses a triangle.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "ellipsis/geometry/bvh.h"
+#include "ellipsis/geometry/path_length.h"
+#include "ellipsis/geometry/spheroid.h"
+
+namespace ellipsis {
+
+class PathLengthQuery {
+ public:
+  explicit PathLengthQuery(const PathLengthBvh& bvh);
+
+  void set_foci(const Vec3& f1, const Vec3& f2);
+  const Foci& foci() const { return m_foci; }
+  // The margin used for the current foci: 1e-12 * (scene extent + |f1| + |f2|).
+  double margin() const { return m_margin; }
+
+  // Replaces *out with the original ids (ascending) of the triangles whose exact range meets
+  // [tau0 - margin, tau1 + margin].
+  void query(double tau0, double tau1, std::vector<uint32_t>* out);
+  // Exact range of triangle `id` (original id) for the current foci.
+  PathLengthRange triangle_range(uint32_t id) const;
+
+ private:
+  PathLengthRange node_bounds(uint32_t node);
+  PathLengthRange slot_range(uint32_t slot);
+
+  const PathLengthBvh* m_bvh;
+  Foci m_foci;
+  double m_margin = 0.0;
+  double m_scene_extent = 0.0;
+  uint32_t m_epoch = 0;
+  std::vector<PathLengthRange> m_node_range;
+  std::vector<uint32_t> m_node_epoch;
+  std::vector<PathLengthRange> m_slot_range;
+  std::vector<uint32_t> m_slot_epoch;
+  std::vector<uint32_t> m_stack;
+};
+
+// The brute-force twin: the same predicate evaluated on every triangle.
+void brute_force_path_length_query(std::span<const Triangle> triangles, const Vec3& f1,
+                                   const Vec3& f2, double tau0, double tau1, double margin,
+                                   std::vector<uint32_t>* out);
+
+}  // namespace ellipsis

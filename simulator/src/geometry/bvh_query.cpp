@@ -1,0 +1,83 @@
+#include "ellipsis/geometry/bvh_query.h"
+
+#include <algorithm>
+
+namespace ellipsis {
+
+PathLengthQuery::PathLengthQuery(const PathLengthBvh& bvh)
+    : m_bvh(&bvh),
+      m_node_range(bvh.nodes().size()),
+      m_node_epoch(bvh.nodes().size(), 0),
+      m_slot_range(bvh.size()),
+      m_slot_epoch(bvh.size(), 0) {
+  const Box3 b = bvh.bounds();
+  if (!b.empty()) m_scene_extent = (b.hi - b.lo).norm() + b.lo.norm() + b.hi.norm();
+  m_stack.reserve(128);
+}
+
+void PathLengthQuery::set_foci(const Vec3& f1, const Vec3& f2) {
+  m_foci = Foci(f1, f2);
+  m_margin = 1e-12 * (m_scene_extent + f1.norm() + f2.norm());
+  if (++m_epoch == 0) {  // wrapped: forget every stamp
+    std::fill(m_node_epoch.begin(), m_node_epoch.end(), 0u);
+    std::fill(m_slot_epoch.begin(), m_slot_epoch.end(), 0u);
+    m_epoch = 1;
+  }
+}
+
+PathLengthRange PathLengthQuery::node_bounds(uint32_t node) {
+  if (m_node_epoch[node] != m_epoch) {
+    m_node_range[node] = path_length_bounds_fast(m_foci.f1, m_foci.f2, m_bvh->nodes()[node].box);
+    m_node_epoch[node] = m_epoch;
+  }
+  return m_node_range[node];
+}
+
+PathLengthRange PathLengthQuery::slot_range(uint32_t slot) {
+  if (m_slot_epoch[slot] != m_epoch) {
+    m_slot_range[slot] = path_length_range(m_foci.f1, m_foci.f2, m_bvh->slot_triangle(slot));
+    m_slot_epoch[slot] = m_epoch;
+  }
+  return m_slot_range[slot];
+}
+
+PathLengthRange PathLengthQuery::triangle_range(uint32_t id) const {
+  return path_length_range(m_foci.f1, m_foci.f2, m_bvh->triangle(id));
+}
+
+void PathLengthQuery::query(double tau0, double tau1, std::vector<uint32_t>* out) {
+  out->clear();
+  const auto& nodes = m_bvh->nodes();
+  if (nodes.empty() || m_epoch == 0) return;
+  const double lo = tau0 - m_margin, hi = tau1 + m_margin;
+  m_stack.clear();
+  m_stack.push_back(0);
+  while (!m_stack.empty()) {
+    const uint32_t ni = m_stack.back();
+    m_stack.pop_back();
+    if (!node_bounds(ni).meets(lo, hi)) continue;
+    const auto& node = nodes[ni];
+    if (node.count == 0) {
+      m_stack.push_back(node.offset);
+      m_stack.push_back(ni + 1);
+      continue;
+    }
+    for (uint32_t s = node.offset; s < node.offset + node.count; ++s) {
+      if (slot_range(s).meets(lo, hi)) out->push_back(m_bvh->order()[s]);
+    }
+  }
+  std::sort(out->begin(), out->end());
+}
+
+void brute_force_path_length_query(std::span<const Triangle> triangles, const Vec3& f1,
+                                   const Vec3& f2, double tau0, double tau1, double margin,
+                                   std::vector<uint32_t>* out) {
+  out->clear();
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    if (path_length_range(f1, f2, triangles[i]).meets(tau0 - margin, tau1 + margin)) {
+      out->push_back(static_cast<uint32_t>(i));
+    }
+  }
+}
+
+}  // namespace ellipsis

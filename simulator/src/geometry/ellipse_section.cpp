@@ -1,0 +1,218 @@
+#include "ellipsis/geometry/ellipse_section.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace ellipsis {
+
+SectionSetup prepare_section(const Foci& foci, const Triangle& tri) {
+  SectionSetup s;
+  s.range = path_length_range(foci.f1, foci.f2, tri);
+  const double two_h = 2.0 * foci.h;
+  s.excess_min = s.range.min - two_h;
+  // Within rounding of 0 (L evaluated at a point of the focal segment): the true minimum may be
+  // exactly 0, so take it (a lower bound never loses measure).
+  if (s.excess_min <= 16.0 * std::numeric_limits<double>::epsilon() * s.range.min) {
+    s.excess_min = 0.0;
+  }
+  s.excess_max = std::max(0.0, s.range.max - two_h);
+  const Vec3 cr = tri.stable_cross();
+  const double cn = cr.norm();
+  s.area = 0.5 * cn;
+  // Numerically degenerate: an area below 1e-13 of the squared diameter is below the rounding of
+  // the edge vectors themselves (its plane is undetermined), so the triangle is a segment.
+  const double diam = tri.diameter();
+  if (!(cn > 1e-13 * diam * diam) || !std::isfinite(cn)) return s;
+  s.n = cr / cn;
+  s.h = foci.h;
+
+  double un = 0.0, vn = 0.0;
+  Vec3 a1 = Vec3::Zero();
+  if (foci.h > 0.0) {
+    un = foci.axis.dot(s.n);
+    Vec3 v = foci.axis - un * s.n;
+    v -= v.dot(s.n) * s.n;  // second pass: v carries rounding of size eps along n, which
+                            // normalisation would amplify by 1 / |v| (nearly normal axes)
+    vn = v.norm();
+    // Below 1e-12 the section is a circle to a relative 1e-24 (m1 / m2 = a / S): any in-plane
+    // direction is an axis. Above it, the direction error eps / |v| moves points by at most
+    // (m1 - m2) eps / |v| <= a |v| eps, i.e. rounding.
+    if (vn > 1e-12) {
+      a1 = v / vn;
+    } else {
+      vn = 0.0;
+    }
+  }
+  if (vn == 0.0) {
+    // Circle: take the longest edge's direction (well conditioned for any triangle).
+    Vec3 e = tri.p1 - tri.p0;
+    if ((tri.p2 - tri.p1).squaredNorm() > e.squaredNorm()) e = tri.p2 - tri.p1;
+    if ((tri.p0 - tri.p2).squaredNorm() > e.squaredNorm()) e = tri.p0 - tri.p2;
+    e -= e.dot(s.n) * s.n;
+    a1 = e.normalized();
+  }
+  s.a1 = a1;
+  s.a2 = s.n.cross(a1);
+  s.dn = s.n.dot(tri.p0 - foci.centre);
+  s.o = foci.centre + s.dn * s.n;
+  const double h2 = foci.h * foci.h;
+  s.h2un2 = h2 * un * un;
+  s.h2v2 = h2 * vn * vn;
+  s.kappa = h2 * s.dn * un * vn;
+
+  const Vec3* p[3] = {&tri.p0, &tri.p1, &tri.p2};
+  double y[3][2];
+  for (int i = 0; i < 3; ++i) {
+    // p - o = (p - c) - dn n: relative to the centre, so the frame stays well scaled.
+    const Vec3 r = (*p[i] - foci.centre) - s.dn * s.n;
+    y[i][0] = r.dot(s.a1);
+    y[i][1] = r.dot(s.a2);
+  }
+  // Orientation in the frame is counter-clockwise by construction (a1 x a2 = n); recompute it
+  // from the projected coordinates so that rounding on slivers can never flip the half-planes.
+  const double orient = (y[1][0] - y[0][0]) * (y[2][1] - y[0][1]) -
+                        (y[1][1] - y[0][1]) * (y[2][0] - y[0][0]);
+  const double sign = orient < 0.0 ? -1.0 : 1.0;
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3;
+    const double dx = y[j][0] - y[i][0], dy = y[j][1] - y[i][1];
+    const double len = std::sqrt(dx * dx + dy * dy);
+    if (len > 0.0) {
+      s.en[i][0] = -sign * dy / len;
+      s.en[i][1] = sign * dx / len;
+    }
+    s.ec[i] = s.en[i][0] * y[i][0] + s.en[i][1] * y[i][1];
+  }
+  s.degenerate = false;
+  return s;
+}
+
+bool compute_section(const SectionSetup& s, double tau, EllipseSection* out) {
+  return compute_section_excess(s, tau - 2.0 * s.h, out);
+}
+
+bool compute_section_excess(const SectionSetup& s, double delta, EllipseSection* out) {
+  out->arcs.count = 0;
+  out->tau = 2.0 * s.h + delta;
+  if (s.degenerate) return false;
+  // Early rejections: below the triangle's minimum nothing; at or above its maximum every vertex
+  // is inside the spheroid (the exact minimum also covers the seed's "far side of a focus'
+  // tangent plane" test, which is a weaker form of it).
+  if (!(delta > s.excess_min) || !(delta < s.excess_max)) return false;
+  const double a = s.h + 0.5 * delta;
+  const double b2 = 0.25 * delta * (4.0 * s.h + delta);
+  if (!(b2 > 0.0)) return false;
+  const double b = std::sqrt(b2);
+  const double s2 = b2 + s.h2un2;
+  const double sd = std::sqrt(s2);
+  const double adn = std::abs(s.dn);
+  const double d2 = (sd - adn) * (sd + adn);
+  if (!(d2 > 0.0)) return false;  // the plane misses (or only touches) the spheroid
+  const double d = std::sqrt(d2);
+  const double m2 = b * d / sd;
+  const double m1 = a * m2 / sd;
+  if (!(m2 > 0.0) || !std::isfinite(m1)) return false;
+  const double yc = s.kappa / s2;
+
+  out->a = a;
+  out->b = b;
+  out->m1 = m1;
+  out->m2 = m2;
+  out->a1 = s.a1;
+  out->a2 = s.a2;
+  out->n = s.n;
+  out->centre = s.o + yc * s.a1;
+  const double s4 = s2 * s2;
+  out->g = a * a * (d2 * s2 + b2 * s.dn * s.dn) / (s4 * sd);
+  out->c = s.h2v2 * m2 * m2 / (s2 * sd);
+  out->bc = 2.0 * a * s.kappa * m2 / s4;
+
+  ArcSet& arcs = out->arcs;
+  arcs.set_full();
+  for (int e = 0; e < 3; ++e) {
+    const double wx = m1 * s.en[e][0], wy = m2 * s.en[e][1];
+    const double rho = std::sqrt(wx * wx + wy * wy);
+    if (!(rho > 0.0)) continue;
+    // Signed distance of the ellipse centre inside edge e, over the ellipse's "radius" there.
+    const double inside = s.en[e][0] * yc - s.ec[e];
+    const double gamma = -inside / rho;
+    if (gamma <= -1.0) continue;  // the whole ellipse is on the inner side of this edge
+    if (!(gamma < 1.0)) {         // wholly outside (or touching): no measure
+      arcs.count = 0;
+      return false;
+    }
+    const double beta = std::acos(gamma);
+    const double alpha = std::atan2(wy, wx);
+    arcs.intersect(alpha - beta, 2.0 * beta);
+    if (arcs.count == 0) return false;
+  }
+  return arcs.count > 0;
+}
+
+Vec3 EllipseSection::point(double phi) const {
+  return centre + (m1 * std::cos(phi)) * a1 + (m2 * std::sin(phi)) * a2;
+}
+
+Vec3 EllipseSection::tangent(double phi) const {
+  return (-m1 * std::sin(phi)) * a1 + (m2 * std::cos(phi)) * a2;
+}
+
+double EllipseSection::speed(double phi) const {
+  const double x = m1 * std::sin(phi), y = m2 * std::cos(phi);
+  return std::sqrt(x * x + y * y);
+}
+
+double EllipseSection::measure(double phi) const {
+  const double cp = std::cos(phi);
+  return std::max(0.0, 0.5 * (g - c * cp * cp - bc * cp));
+}
+
+double EllipseSection::measure_integral(double phi0, double phi1) const {
+  const double w = phi1 - phi0;
+  const double cos2 = 0.5 * w + 0.25 * (std::sin(2.0 * phi1) - std::sin(2.0 * phi0));
+  const double cos1 = std::sin(phi1) - std::sin(phi0);
+  return std::max(0.0, 0.5 * (g * w - c * cos2 - bc * cos1));
+}
+
+double EllipseSection::area_rate() const {
+  if (arcs.is_full()) return std::max(0.0, 0.5 * std::numbers::pi * (2.0 * g - c));
+  double s = 0.0;
+  for (int i = 0; i < arcs.count; ++i) {
+    s += measure_integral(arcs.arcs[i].start, arcs.arcs[i].start + arcs.arcs[i].length);
+  }
+  return s;
+}
+
+namespace {
+
+// Integral of sqrt(1 - e^2 cos^2 t) over [0, phi], any real phi: E(phi - pi/2, e) + E(pi/2, e),
+// using cos(t) = -sin(t - pi/2) and the odd symmetry of E in its amplitude.
+double cos_arc_integral(double phi, double e, double ecomplete) {
+  constexpr double kPi = std::numbers::pi;
+  const double t = phi - 0.5 * kPi;
+  // Reduce to |amplitude| <= pi/2 explicitly: E(t + j pi) = E(t) + 2 j E(pi/2).
+  const double j = std::round(t / kPi);
+  const double r = t - j * kPi;
+  return std::ellint_2(e, r) + 2.0 * j * ecomplete + ecomplete;
+}
+
+}  // namespace
+
+double EllipseSection::arc_length() const {
+  if (arcs.count == 0) return 0.0;
+  const double ratio = m2 / m1;
+  if (ratio >= 1.0 - 1e-15) return m1 * arcs.total_angle();
+  // |x'(phi)| = m1 sqrt(1 - e^2 cos^2 phi), e^2 = 1 - (m2/m1)^2.
+  const double e = std::sqrt((1.0 - ratio) * (1.0 + ratio));
+  const double ec = std::comp_ellint_2(e);
+  double s = 0.0;
+  for (int i = 0; i < arcs.count; ++i) {
+    const Arc& arc = arcs.arcs[i];
+    s += cos_arc_integral(arc.start + arc.length, e, ec) - cos_arc_integral(arc.start, e, ec);
+  }
+  return m1 * std::max(0.0, s);
+}
+
+}  // namespace ellipsis

@@ -1,0 +1,167 @@
+#include "ellipsis/geometry/path_length.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace ellipsis {
+
+double segment_path_length_min(const Vec3& f1, const Vec3& f2, const Vec3& p, const Vec3& q,
+                               Vec3* argmin) {
+  const Vec3 d = q - p;
+  const double l2 = d.squaredNorm();
+  double t = 0.0;
+  if (l2 > 0.0) {
+    // Unfolding: with t_i the foot parameters and r_i the distances of the foci from the line,
+    // the line minimiser is t* = (t1 r2 + t2 r1) / (r1 + r2); L is convex along the line, so the
+    // segment minimiser is t* clamped to [0, 1].
+    const double t1 = (f1 - p).dot(d) / l2;
+    const double t2 = (f2 - p).dot(d) / l2;
+    const double r1 = (f1 - p - t1 * d).norm();
+    const double r2 = (f2 - p - t2 * d).norm();
+    const double rs = r1 + r2;
+    t = rs > 0.0 ? (t1 * r2 + t2 * r1) / rs : 0.5 * (t1 + t2);
+    if (!(t > 0.0)) t = 0.0;  // also maps NaN to 0
+    if (t > 1.0) t = 1.0;
+  }
+  const Vec3 x = p + t * d;
+  if (argmin) *argmin = x;
+  return path_length(f1, f2, x);
+}
+
+namespace {
+
+// The minimiser of L over the whole plane through p0 with unit normal n: the point where
+// f1 -> f2 (or f1 -> mirror image of f2, when both are on the same side) meets the plane.
+// Returns false for a zero normal. When both foci lie in the plane there is a segment of
+// minimisers; f1 and f2 are then both candidates (second returned via *alt).
+bool plane_minimiser(const Vec3& f1, const Vec3& f2, const Vec3& p0, const Vec3& n, Vec3* x,
+                     Vec3* alt, bool* has_alt) {
+  *has_alt = false;
+  const double d1 = n.dot(f1 - p0);
+  const double d2 = n.dot(f2 - p0);
+  if (d1 * d2 > 0.0) {
+    const Vec3 f2m = f2 - 2.0 * d2 * n;
+    *x = f1 + (f2m - f1) * (d1 / (d1 + d2));
+  } else if (d1 != d2) {
+    *x = f1 + (f2 - f1) * (d1 / (d1 - d2));
+  } else {
+    *x = f1 - d1 * n;
+    *alt = f2 - d2 * n;
+    *has_alt = true;
+  }
+  return true;
+}
+
+bool inside_triangle(const Triangle& tri, const Vec3& c, const Vec3& x) {
+  return c.dot((tri.p1 - tri.p0).cross(x - tri.p0)) >= 0.0 &&
+         c.dot((tri.p2 - tri.p1).cross(x - tri.p1)) >= 0.0 &&
+         c.dot((tri.p0 - tri.p2).cross(x - tri.p2)) >= 0.0;
+}
+
+}  // namespace
+
+PathLengthRange path_length_range(const Vec3& f1, const Vec3& f2, const Triangle& tri) {
+  PathLengthRange r;
+  const double v0 = path_length(f1, f2, tri.p0);
+  const double v1 = path_length(f1, f2, tri.p1);
+  const double v2 = path_length(f1, f2, tri.p2);
+  r.max = std::max({v0, v1, v2});
+  double mn = std::min({segment_path_length_min(f1, f2, tri.p0, tri.p1),
+                        segment_path_length_min(f1, f2, tri.p1, tri.p2),
+                        segment_path_length_min(f1, f2, tri.p2, tri.p0)});
+  const Vec3 c = tri.stable_cross();
+  const double cn = c.norm();
+  if (cn > 0.0) {
+    const Vec3 n = c / cn;
+    Vec3 x, alt;
+    bool has_alt = false;
+    plane_minimiser(f1, f2, tri.p0, n, &x, &alt, &has_alt);
+    if (inside_triangle(tri, c, x)) mn = std::min(mn, path_length(f1, f2, x));
+    if (has_alt && inside_triangle(tri, c, alt)) mn = std::min(mn, path_length(f1, f2, alt));
+  }
+  r.min = std::min(mn, r.max);
+  return r;
+}
+
+namespace {
+
+// Does the segment [p, q] meet the closed box? (Slab test.)
+bool segment_meets_box(const Vec3& p, const Vec3& q, const Box3& b) {
+  double t0 = 0.0, t1 = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const double d = q[k] - p[k];
+    if (d == 0.0) {
+      if (p[k] < b.lo[k] || p[k] > b.hi[k]) return false;
+      continue;
+    }
+    double ta = (b.lo[k] - p[k]) / d, tb = (b.hi[k] - p[k]) / d;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+PathLengthRange path_length_range(const Vec3& f1, const Vec3& f2, const Box3& box) {
+  PathLengthRange r;
+  r.max = 0.0;
+  for (int i = 0; i < 8; ++i) r.max = std::max(r.max, path_length(f1, f2, box.corner(i)));
+  if (segment_meets_box(f1, f2, box)) {
+    r.min = std::min((f2 - f1).norm(), r.max);
+    return r;
+  }
+  // Otherwise the minimiser is on the boundary: on a face's interior or on one of the 12 edges.
+  double mn = r.max;
+  for (int i = 0; i < 8; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const int j = i | (1 << k);
+      if (j != i) mn = std::min(mn, segment_path_length_min(f1, f2, box.corner(i), box.corner(j)));
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    for (int side = 0; side < 2; ++side) {
+      const double w = side ? box.hi[k] : box.lo[k];
+      Vec3 n = Vec3::Zero();
+      n[k] = 1.0;
+      Vec3 p0 = box.lo;
+      p0[k] = w;
+      Vec3 x, alt;
+      bool has_alt = false;
+      plane_minimiser(f1, f2, p0, n, &x, &alt, &has_alt);
+      const int i = (k + 1) % 3, j = (k + 2) % 3;
+      auto in_face = [&](const Vec3& y) {
+        return y[i] >= box.lo[i] && y[i] <= box.hi[i] && y[j] >= box.lo[j] && y[j] <= box.hi[j];
+      };
+      x[k] = w;
+      if (in_face(x)) mn = std::min(mn, path_length(f1, f2, x));
+      if (has_alt) {
+        alt[k] = w;
+        if (in_face(alt)) mn = std::min(mn, path_length(f1, f2, alt));
+      }
+    }
+  }
+  r.min = mn;
+  return r;
+}
+
+PathLengthRange path_length_bounds_fast(const Vec3& f1, const Vec3& f2, const Box3& box) {
+  // Nearest point: clamp; farthest corner: per axis the face farther from the point.
+  const Vec3 n1 = f1.cwiseMax(box.lo).cwiseMin(box.hi);
+  const Vec3 n2 = f2.cwiseMax(box.lo).cwiseMin(box.hi);
+  const Vec3 c = box.centre();
+  Vec3 g1, g2;
+  for (int k = 0; k < 3; ++k) {
+    g1[k] = f1[k] < c[k] ? box.hi[k] : box.lo[k];
+    g2[k] = f2[k] < c[k] ? box.hi[k] : box.lo[k];
+  }
+  PathLengthRange r;
+  r.min = (n1 - f1).norm() + (n2 - f2).norm();
+  r.max = (g1 - f1).norm() + (g2 - f2).norm();
+  return r;
+}
+
+}  // namespace ellipsis
