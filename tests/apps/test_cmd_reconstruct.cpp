@@ -1,0 +1,96 @@
+// `ellipsis reconstruct` and `ellipsis evaluate` end to end: outputs, exit statuses, located
+// errors for bad --set keys.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "cli_runner.h"
+#include "ellipsis/io/capture_file.h"
+#include "ellipsis/io/ground_truth.h"
+
+namespace ellipsis {
+namespace {
+
+namespace fs = std::filesystem;
+
+// stdout + stderr of one run.
+struct Output {
+  int status;
+  std::string output;
+};
+
+Output run(const std::string& args) {
+  const test::CliResult r = test::run_ellipsis(args);
+  return {r.status, r.out + r.err};
+}
+
+class ReconstructCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    m_dir = fs::temp_directory_path() / "ellipsis_test_cmd_reconstruct";
+    fs::remove_all(m_dir);
+    fs::create_directories(m_dir);
+    // A point scatterer at (0.1, 0, 0.5) on a 16 x 16 grid: confocal paths 2|p - s|, each
+    // split linearly between the two bins whose centres bracket it.
+    Capture c;
+    c.resize(16, 16, 128);
+    c.delta_t = 0.02;
+    set_planar_grid(c, 1.0, 1.0);
+    const Vec3 p(0.1, 0.0, 0.5);
+    for (int ix = 0; ix < 16; ++ix)
+      for (int iy = 0; iy < 16; ++iy) {
+        const double r = (p - c.grid_xyz[c.point_index(ix, iy)]).norm();
+        const double u = 2 * r / c.delta_t - 0.5;
+        const int k = int(std::floor(u));
+        c.at(ix, iy, k) += float((1 - (u - k)) / std::pow(r, 4));
+        c.at(ix, iy, k + 1) += float((u - k) / std::pow(r, 4));
+      }
+    write_tal_capture(c, m_dir / "point.h5");
+    GroundTruth gt;
+    gt.nx = gt.ny = 16;
+    gt.extent_x = gt.extent_y = 1.0;
+    gt.depth.assign(256, -1.0f);
+    gt.normal.assign(768, 0.0f);
+    gt.depth[(8 + 1) * 16 + 8] = 0.5f;  // the pixel under x = 0.1 (cell 9: [0.0625, 0.125])
+    write_ground_truth(gt, m_dir / "point.gt.h5");
+  }
+  void TearDown() override { fs::remove_all(m_dir); }
+  fs::path m_dir;
+};
+
+TEST_F(ReconstructCommand, WritesVolumeAndImagesThenEvaluates) {
+  const std::string prefix = (m_dir / "out" / "point_fbp").string();
+  const Output res = run("reconstruct " + (m_dir / "point.h5").string() + " -o " + prefix +
+                         " --method fbp --set volume.resolution=[16,16,32] --quiet");
+  ASSERT_EQ(res.status, 0) << res.output;
+  for (const char* suffix : {".h5", "_mip.png", "_depth.png"})
+    EXPECT_TRUE(fs::exists(prefix + suffix)) << prefix + suffix << "\n" << res.output;
+
+  const Output ev = run("evaluate " + prefix + ".h5 " + (m_dir / "point.gt.h5").string());
+  ASSERT_EQ(ev.status, 0) << ev.output;
+  std::ifstream json(prefix + ".eval.json");
+  std::stringstream text;
+  text << json.rdbuf();
+  EXPECT_NE(text.str().find("\"object_pixels\": 1"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("\"iou\""), std::string::npos) << text.str();
+}
+
+TEST_F(ReconstructCommand, BadOptionsExitWithStatus2AndSayWhere) {
+  const std::string input = (m_dir / "point.h5").string();
+  Output res = run("reconstruct " + input + " --set bp.fallof=r2 --quiet");
+  EXPECT_EQ(res.status, 2) << res.output;
+  EXPECT_NE(res.output.find("fallof"), std::string::npos) << res.output;
+  EXPECT_NE(res.output.find("--set"), std::string::npos) << res.output;
+  res = run("reconstruct " + input + " --method sart");
+  EXPECT_EQ(res.status, 2) << res.output;
+  res = run("reconstruct " + (m_dir / "missing.h5").string());
+  EXPECT_EQ(res.status, 2) << res.output;
+  EXPECT_FALSE(fs::exists(m_dir / "point_bp.h5"));  // nothing written by the failures
+}
+
+}  // namespace
+}  // namespace ellipsis
