@@ -26,8 +26,8 @@ time:
   start: 0.6
   include_device_legs: false
 render:
-  method: pathtrace
-  samples: 4096
+  method: ellipsoidal     # ellipsoidal path connections (README "Rendering methods")
+  samples: 8              # per scan point and bin
   time_budget: 0
   seed: 0
   visibility: true

@@ -74,7 +74,7 @@ struct BadCase {
 TEST(CliRender, BadInputExitsTwoWithLocationAndWritesNothing) {
   const std::vector<BadCase> cases = {
       {"unknown_key", "render: {method: pathtrace, sample: 3}\noutput: {path: o.h5}\n", "",
-       "scene.yaml:1:29: 'render': unknown key 'sample'"},
+       "scene.yaml:1:29: unknown key 'sample' in 'render'"},
       {"wrong_type", "time:\n  bins: lots\noutput: {path: o.h5}\n", "", "scene.yaml:2:9"},
       {"out_of_range", "time: {bins: 16, bin_width: -1}\noutput: {path: o.h5}\n", "",
        "scene.yaml:1:29"},

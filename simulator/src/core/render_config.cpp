@@ -132,7 +132,7 @@ RenderConfig parse_render_config(const ConfigNode& root) {
   c.time.include_device_legs = time.get_bool("include_device_legs", false);
 
   const ConfigNode render = root.child("render");
-  render.expect_keys({"method", "samples", "time_budget", "seed", "visibility"});
+  render.expect_keys({"method", "samples", "time_budget", "seed", "visibility", "visibility_shortcuts"});
   c.render.method = render.get_choice("method", "ellipsoidal", {"ellipsoidal", "pathtrace"}) ==
                             "pathtrace"
                         ? RenderMethod::Pathtrace
@@ -141,6 +141,8 @@ RenderConfig parse_render_config(const ConfigNode& root) {
   c.render.time_budget = render.get_double("time_budget", 0.0, 0.0, 1e7);
   c.render.seed = (unsigned long long)render.get_int("seed", 0, 0, (1LL << 62));
   c.render.visibility = render.get_bool("visibility", true);
+  // visibility_shortcuts (default true): exact shortcuts for occlusion, see ellipsoidal.cpp.
+  c.render.visibility_shortcuts = render.get_bool("visibility_shortcuts", true);
 
   const ConfigNode output = root.child("output");
   output.expect_keys({"path", "previews"});
@@ -243,6 +245,7 @@ std::string to_yaml(const RenderConfig& c) {
   e << YAML::Key << "time_budget" << YAML::Value << c.render.time_budget;
   e << YAML::Key << "seed" << YAML::Value << c.render.seed;
   e << YAML::Key << "visibility" << YAML::Value << c.render.visibility;
+  e << YAML::Key << "visibility_shortcuts" << YAML::Value << c.render.visibility_shortcuts;
   e << YAML::EndMap;
   e << YAML::Key << "output" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "path" << YAML::Value << c.output.path.string();

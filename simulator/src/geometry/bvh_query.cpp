@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "ellipsis/geometry/closest_point.h"
+
 namespace ellipsis {
 
 PathLengthQuery::PathLengthQuery(const PathLengthBvh& bvh)
@@ -35,13 +37,17 @@ PathLengthRange PathLengthQuery::node_bounds(uint32_t node) {
 
 PathLengthRange PathLengthQuery::slot_range(uint32_t slot) {
   if (m_slot_epoch[slot] != m_epoch) {
-    m_slot_range[slot] = path_length_range(m_foci.f1, m_foci.f2, m_bvh->slot_triangle(slot));
+    // The confocal sphere (f1 = f2) has a closed-form exact range, ~10x cheaper.
+    m_slot_range[slot] = m_foci.h == 0.0
+                             ? sphere_path_length_range(m_foci.f1, m_bvh->slot_triangle(slot))
+                             : path_length_range(m_foci.f1, m_foci.f2, m_bvh->slot_triangle(slot));
     m_slot_epoch[slot] = m_epoch;
   }
   return m_slot_range[slot];
 }
 
 PathLengthRange PathLengthQuery::triangle_range(uint32_t id) const {
+  if (m_foci.h == 0.0) return sphere_path_length_range(m_foci.f1, m_bvh->triangle(id));
   return path_length_range(m_foci.f1, m_foci.f2, m_bvh->triangle(id));
 }
 

@@ -18,8 +18,9 @@ namespace {
 
 class PathtraceEstimator final : public Estimator {
  public:
-  PathtraceEstimator(const Scene& scene, const EmbreeScene& rays, const CaptureGeometry& g)
-      : m_scene(scene), m_rays(rays), m_geometry(g) {
+  PathtraceEstimator(const Scene& scene, const EmbreeScene& rays, const CaptureGeometry& g,
+                     bool visibility)
+      : m_scene(scene), m_rays(rays), m_geometry(g), m_visibility(visibility) {
     m_face_normals.reserve(scene.triangle_count());
     for (std::size_t f = 0; f < scene.triangle_count(); ++f)
       m_face_normals.push_back(scene.triangle(f).normal());
@@ -43,17 +44,23 @@ class PathtraceEstimator final : public Estimator {
       const double cos_s = std::sqrt(std::max(0.0, 1.0 - u1));
       if (!(cos_s > 0.0)) continue;
       const Vec3 w = (r * std::cos(phi)) * t + (r * std::sin(phi)) * b + cos_s * n;
-      const RayHit hit = m_rays.intersect(s, w);
-      if (!hit.hit || !(hit.t > 0.0)) continue;
-      // Embree's t is single precision; refine it in double against the hit triangle's plane.
-      const Vec3& nf = m_face_normals[hit.face];
-      const double nw = nf.dot(w);
-      const double d = std::abs(nw) > 1e-12 ? nf.dot(m_scene.vertices[m_scene.faces[hit.face][0]] - s) / nw
-                                            : hit.t;
-      if (!(d > 0.0)) continue;
-      const int bin = m_geometry.bin_of(2.0 * d + offset);
-      if (bin < 0) continue;
-      row[bin] += m_wall_factor * m_scene.albedo[hit.face] * cos_s * std::abs(nw) / (d * d);
+      // With render.visibility false every surface along the ray contributes (no occlusion):
+      // the ray continues past each hit.
+      double tnear = 0.0;
+      for (RayHit hit = m_rays.intersect(s, w, tnear); hit.hit && hit.t > 0.0;
+           hit = m_visibility ? RayHit{} : m_rays.intersect(s, w, tnear)) {
+        tnear = hit.t * (1.0 + 1e-6);
+        // Embree's t is single precision; refine it in double against the hit triangle's plane.
+        const Vec3& nf = m_face_normals[hit.face];
+        const double nw = nf.dot(w);
+        const double d = std::abs(nw) > 1e-12
+                             ? nf.dot(m_scene.vertices[m_scene.faces[hit.face][0]] - s) / nw
+                             : hit.t;
+        if (!(d > 0.0)) continue;
+        const int bin = m_geometry.bin_of(2.0 * d + offset);
+        if (bin < 0) continue;
+        row[bin] += m_wall_factor * m_scene.albedo[hit.face] * cos_s * std::abs(nw) / (d * d);
+      }
     }
   }
 
@@ -61,6 +68,7 @@ class PathtraceEstimator final : public Estimator {
   const Scene& m_scene;
   const EmbreeScene& m_rays;
   const CaptureGeometry& m_geometry;
+  bool m_visibility;
   std::vector<Vec3> m_face_normals;
   double m_wall_factor = 0;
 };
@@ -68,8 +76,9 @@ class PathtraceEstimator final : public Estimator {
 }  // namespace
 
 std::unique_ptr<Estimator> make_pathtrace_estimator(const Scene& scene, const EmbreeScene& rays,
-                                                    const CaptureGeometry& geometry) {
-  return std::make_unique<PathtraceEstimator>(scene, rays, geometry);
+                                                    const CaptureGeometry& geometry,
+                                                    bool visibility) {
+  return std::make_unique<PathtraceEstimator>(scene, rays, geometry, visibility);
 }
 
 }  // namespace ellipsis

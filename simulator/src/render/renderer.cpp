@@ -27,11 +27,8 @@ double seconds_since(Clock::time_point t0) {
 std::unique_ptr<Estimator> make_estimator(const RenderConfig& config, const Scene& scene,
                                           const EmbreeScene& rays, const CaptureGeometry& g) {
   switch (config.render.method) {
-    case RenderMethod::Pathtrace: return make_pathtrace_estimator(scene, rays, g);
-    case RenderMethod::Ellipsoidal:
-      throw InputError({config.source},
-                       "render.method: ellipsoidal is not available in this build yet; use "
-                       "render.method: pathtrace");
+    case RenderMethod::Pathtrace: return make_pathtrace_estimator(scene, rays, g, config.render.visibility);
+    case RenderMethod::Ellipsoidal: return make_ellipsoidal_estimator(scene, rays, g, config);
   }
   return nullptr;
 }

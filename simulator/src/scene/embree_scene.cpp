@@ -88,8 +88,8 @@ bool EmbreeScene::visible(const Vec3& from, const Vec3& to) const {
   ray.dir_x = float(dir.x());
   ray.dir_y = float(dir.y());
   ray.dir_z = float(dir.z());
-  ray.tnear = float(1e-4 * len);
-  ray.tfar = float((1.0 - 1e-4) * len);
+  ray.tnear = float(1e-5 * len);
+  ray.tfar = float((1.0 - 1e-5) * len);
   ray.mask = 0xFFFFFFFFu;
   ray.flags = 0;
   rtcOccluded1(m_impl->scene, &context, &ray);

@@ -57,6 +57,9 @@ struct RenderSettings {
   double time_budget = 0.0;  // seconds; > 0: progressive until spent
   unsigned long long seed = 0;
   bool visibility = true;
+  // Skip occlusion rays where they provably cannot be blocked (ellipsoidal.cpp): one planar
+  // scene, or a single convex object. false forces a ray per connection (for checks).
+  bool visibility_shortcuts = true;
 };
 
 struct OutputConfig {

@@ -23,9 +23,16 @@ class Estimator {
   virtual void render_point(std::size_t point, long long samples, Pcg32& rng, double* row) const = 0;
 };
 
-// Cosine-weighted path tracing from each scan point (3-bounce paths s -> x -> s).
+// Cosine-weighted path tracing from each scan point (3-bounce paths s -> x -> s). Without
+// visibility, every surface along a ray contributes.
 std::unique_ptr<Estimator> make_pathtrace_estimator(const Scene& scene,
                                                     const EmbreeScene& rays,
-                                                    const CaptureGeometry& geometry);
+                                                    const CaptureGeometry& geometry,
+                                                    bool visibility);
+
+// Ellipsoidal path connections (ellipsoidal.cpp): every sample lands exactly in its bin.
+std::unique_ptr<Estimator> make_ellipsoidal_estimator(const Scene& scene, const EmbreeScene& rays,
+                                                      const CaptureGeometry& geometry,
+                                                      const RenderConfig& config);
 
 }  // namespace ellipsis

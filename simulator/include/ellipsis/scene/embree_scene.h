@@ -29,7 +29,7 @@ class EmbreeScene {
                    double tfar = std::numeric_limits<double>::infinity()) const;
 
   // True if nothing lies strictly between `from` and `to`. The end points' own surfaces are
-  // excluded by a relative margin (1e-4 of the distance, well above float rounding at the
+  // excluded by a relative margin (1e-5 of the distance, ~100x float rounding at the
   // scene's scale), so a point on a triangle is visible from outside it.
   bool visible(const Vec3& from, const Vec3& to) const;
 

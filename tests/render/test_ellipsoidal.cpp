@@ -1,0 +1,302 @@
+// The ellipsoidal estimator against independent references: the contract's infinite-plane
+// value, a polar-quadrature reference for finite patches (tests/render/patch_reference.h), the
+// path tracer, and hard geometric cases. Statistical bounds: per-bin errors are judged against
+// the spread of R independent seeds (standard error of their mean), |z| < 5 per bin.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "ellipsis/render/renderer.h"
+#include "render/patch_reference.h"
+
+namespace ellipsis {
+namespace {
+
+using test::V3;
+
+RenderConfig parse(const std::string& text, const std::filesystem::path& base = {}) {
+  auto doc = ConfigDocument::load_string(text, "test.yaml");
+  if (!base.empty()) doc->set_base_dir(base);
+  return parse_render_config(ConfigNode::root(doc));
+}
+
+struct BinStats {
+  std::vector<double> mean, se;
+};
+
+// Mean and standard error per bin of scan point `point` over `seeds` independent renders.
+BinStats replicate(RenderConfig c, int seeds, int point = 0) {
+  const int bins = c.time.bins;
+  std::vector<double> s1(bins, 0), s2(bins, 0);
+  for (int r = 0; r < seeds; ++r) {
+    c.render.seed = 1000 + r;
+    const RenderResult res = render(c, {});
+    const float* h = res.capture.H.data() + std::size_t(point) * bins;
+    for (int k = 0; k < bins; ++k) {
+      EXPECT_TRUE(std::isfinite(h[k]));
+      s1[k] += h[k];
+      s2[k] += double(h[k]) * h[k];
+    }
+  }
+  BinStats out{std::vector<double>(bins), std::vector<double>(bins)};
+  for (int k = 0; k < bins; ++k) {
+    out.mean[k] = s1[k] / seeds;
+    const double var = std::max(0.0, (s2[k] / seeds - out.mean[k] * out.mean[k]) * seeds / (seeds - 1));
+    out.se[k] = std::sqrt(var / seeds);
+  }
+  return out;
+}
+
+// Per-bin z-scores (with a relative floor for the reference's own quadrature error and the
+// float32 storage of H) and the relative L2 error; returns the relative L2 error.
+double compare(const BinStats& got, const std::vector<double>& ref, const std::string& what,
+               double zmax = 5.0) {
+  double e2 = 0, r2 = 0, peak = 0;
+  for (double v : ref) peak = std::max(peak, v);
+  for (std::size_t k = 0; k < ref.size(); ++k) {
+    // Floors: the reference's own quadrature error (tail bins that only touch a vertex are
+    // resolved by few angle steps) and float32 storage.
+    const double tol = zmax * got.se[k] + 1e-5 * ref[k] + 1e-6 * peak;
+    EXPECT_LE(std::abs(got.mean[k] - ref[k]), tol)
+        << what << " bin " << k << ": got " << got.mean[k] << " ref " << ref[k] << " se " << got.se[k];
+    e2 += (got.mean[k] - ref[k]) * (got.mean[k] - ref[k]);
+    r2 += ref[k] * ref[k];
+  }
+  EXPECT_GT(r2, 0) << what;
+  return std::sqrt(e2 / r2);
+}
+
+std::string quad_scene(const V3& p, const std::array<double, 3>& rot, double w, double h,
+                       double albedo, const std::string& time, long long samples) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "scene: {objects: [{shape: quad, size: [%.17g, %.17g], position: [%.17g, %.17g, %.17g],"
+                " rotation: [%.17g, %.17g, %.17g], albedo: %.17g}]}\n"
+                "capture: {grid: [1, 1], extent: [0.01, 0.01]}\n"
+                "time: %s\nrender: {method: ellipsoidal, samples: %lld}\nground_truth: {enabled: false}\n",
+                w, h, p.x(), p.y(), p.z(), rot[0], rot[1], rot[2], albedo, time.c_str(), samples);
+  return buf;
+}
+
+TEST(Ellipsoidal, InfinitePlaneCheckValue) {
+  // 40 m quad at z = 0.5; bins up to r = 1.5 m stay on it. The confocal sphere section of a
+  // plane is a full circle here: the estimator is nearly exact, so the bound is tight.
+  const RenderConfig c = parse(quad_scene(V3(0, 0, 0.5), {0, 0, 0}, 40, 40, 0.8,
+                                          "{bins: 20, bin_width: 0.1, start: 1.0}", 64));
+  const BinStats got = replicate(c, 16);
+  std::vector<double> ref(20);
+  const double k = (1 / std::numbers::pi) * (1 / std::numbers::pi) * (0.8 / std::numbers::pi);
+  for (int b = 0; b < 20; ++b) {
+    const double r0 = (1.0 + 0.1 * b) / 2, r1 = r0 + 0.05;
+    ref[b] = k * std::numbers::pi * std::pow(0.5, 4) / 3 * (std::pow(r0, -6) - std::pow(r1, -6));
+  }
+  const double rel = compare(got, ref, "plane");
+  EXPECT_LT(rel, 1e-3);
+  std::printf("ellipsoidal plane check: relative L2 error %.3g\n", rel);
+}
+
+struct PatchCase {
+  double depth, tilt;
+  V3 offset;
+};
+
+TEST(Ellipsoidal, FinitePatchesAgainstQuadrature) {
+  std::vector<PatchCase> cases;
+  for (double depth : {0.3, 0.7, 1.5})
+    for (double tilt : {0.0, 45.0, 80.0}) cases.push_back({depth, tilt, V3(0.12, -0.07, 0)});
+  cases.push_back({0.5, 30.0, V3(0.0, 0.0, 0)});   // scan point under the centre
+  cases.push_back({0.5, 0.0, V3(0.6, 0.4, 0)});    // patch far off-axis
+  for (const PatchCase& pc : cases) {
+    const V3 pos = pc.offset + V3(0, 0, pc.depth);
+    const std::array<double, 3> rot{pc.tilt, 0, 0};
+    const double dt = 0.004 * pc.depth / 0.3;
+    const double t0 = 2 * pc.depth * 0.8;
+    char time[128];
+    std::snprintf(time, sizeof time, "{bins: 160, bin_width: %.17g, start: %.17g}", dt, t0);
+    const RenderConfig c = parse(quad_scene(pos, rot, 0.3, 0.3, 0.7, time, 48));
+    const BinStats got = replicate(c, 32);
+    test::PatchReference ref_int{1.0, 0.7, 8192};
+    const auto ref = ref_int.bins(V3(0, 0, 0), test::quad_corners(pos, rot, 0.3, 0.3), {}, t0, dt, 160);
+    const std::string what = "patch depth " + std::to_string(pc.depth) + " tilt " + std::to_string(pc.tilt);
+    const double rel = compare(got, ref, what);
+    EXPECT_LT(rel, 0.01) << what;
+    std::printf("%s: relative L2 %.4f\n", what.c_str(), rel);
+  }
+}
+
+TEST(Ellipsoidal, OcclusionRemovesTheShadow) {
+  // Back quad 0.6 m at z = 1.0, front quad 0.1 m at z = 0.5, scan point at the origin. The
+  // shadow on the back plane is the front quad projected from s: a 0.2 m square.
+  const std::string scene =
+      "scene: {objects: [{shape: quad, size: [0.6, 0.6], position: [0, 0, 1.0]},"
+      "{shape: quad, size: [0.1, 0.1], position: [0, 0, 0.5]}]}\n"
+      "capture: {grid: [1, 1], extent: [0.01, 0.01]}\n"
+      "time: {bins: 160, bin_width: 0.01, start: 0.905}\n"
+      "render: {method: ellipsoidal, samples: 48}\nground_truth: {enabled: false}\n";
+  const BinStats got = replicate(parse(scene), 32);
+  test::PatchReference ref_int{1.0, 0.8, 8192};
+  const auto back = test::quad_corners(V3(0, 0, 1.0), {0, 0, 0}, 0.6, 0.6);
+  const auto front = test::quad_corners(V3(0, 0, 0.5), {0, 0, 0}, 0.1, 0.1);
+  const auto shadow = test::quad_corners(V3(0, 0, 1.0), {0, 0, 0}, 0.2, 0.2);
+  auto ref = ref_int.bins(V3::Zero(), back, shadow, 0.905, 0.01, 160);
+  const auto ref_front = ref_int.bins(V3::Zero(), front, {}, 0.905, 0.01, 160);
+  const auto unshadowed = ref_int.bins(V3::Zero(), back, {}, 0.905, 0.01, 160);
+  for (int k = 0; k < 160; ++k) ref[k] += ref_front[k];
+  const double rel = compare(got, ref, "occlusion");
+  EXPECT_LT(rel, 0.01);
+  // Bin 109 (L in [1.995, 2.005), rho < 0.071 m on the back plane) lies wholly in the shadow,
+  // bin 110 (rho up to 0.123 m) partly.
+  EXPECT_EQ(ref[109], 0.0);
+  EXPECT_EQ(got.mean[109], 0.0);
+  EXPECT_GT(unshadowed[109], 0.0);
+  EXPECT_LT(got.mean[110], 0.7 * unshadowed[110]);
+}
+
+TEST(Ellipsoidal, AgreesWithPathtraceOnTheBunny) {
+  const std::string base = std::string(
+      "scene: {objects: [{shape: mesh, mesh: configs/meshes/bunny.obj, position: [0, 0, 0.7],"
+      " rotation: [0, 180, 0], scale: 0.052}]}\n"
+      "capture: {grid: [2, 2], extent: [0.6, 0.6]}\n"
+      "time: {bins: 40, bin_width: 0.04, start: 0.9}\nground_truth: {enabled: false}\n");
+  RenderConfig e = parse(base + "render: {method: ellipsoidal, samples: 32}\n", ELLIPSIS_SOURCE_DIR);
+  RenderConfig p = parse(base + "render: {method: pathtrace, samples: 200000}\n", ELLIPSIS_SOURCE_DIR);
+  for (int point = 0; point < 4; point += 3) {
+    const BinStats a = replicate(e, 16, point), b = replicate(p, 8, point);
+    double chi2 = 0;
+    int n = 0;
+    for (int k = 0; k < 40; ++k) {
+      const double se = std::sqrt(a.se[k] * a.se[k] + b.se[k] * b.se[k]);
+      if (!(se > 0)) {
+        EXPECT_EQ(a.mean[k], b.mean[k]) << k;
+        continue;
+      }
+      const double z = (a.mean[k] - b.mean[k]) / se;
+      EXPECT_LT(std::abs(z), 5.0) << "point " << point << " bin " << k << " " << a.mean[k] << " vs " << b.mean[k];
+      chi2 += z * z;
+      ++n;
+    }
+    ASSERT_GT(n, 10);
+    EXPECT_LT(chi2 / n, 3.0) << "point " << point;
+  }
+}
+
+TEST(EllipsoidalHardCases, PatchPlaneThroughTheScanPointsNormalLine) {
+  // Plane x = 0 contains s and its normal: cos_x = 0 on the whole patch, the signal is zero
+  // (up to cos(90 deg) = 6e-17 in the rotation, which leaves the plane 1e-17 m off s).
+  const RenderConfig c = parse(quad_scene(V3(0, 0, 0.5), {0, 90, 0}, 0.4, 0.4, 0.8,
+                                          "{bins: 100, bin_width: 0.01, start: 0.5}", 64));
+  const RenderResult r = render(c, {});
+  for (float v : r.capture.H) {
+    EXPECT_TRUE(std::isfinite(v));
+    EXPECT_LT(std::abs(v), 1e-20f);
+  }
+  // Nearly grazing (1 mm off the normal line): against the reference.
+  const V3 pos(0.001, 0, 0.5);
+  const RenderConfig c2 = parse(quad_scene(pos, {0, 90, 0}, 0.4, 0.4, 0.8,
+                                           "{bins: 100, bin_width: 0.01, start: 0.5}", 48));
+  test::PatchReference ref_int{1.0, 0.8, 8192};
+  const auto ref = ref_int.bins(V3::Zero(), test::quad_corners(pos, {0, 90, 0}, 0.4, 0.4), {}, 0.5, 0.01, 100);
+  EXPECT_LT(compare(replicate(c2, 32), ref, "near grazing"), 0.02);
+}
+
+TEST(EllipsoidalHardCases, ScanPointUnderAPatchEdge) {
+  const V3 pos(0.2, 0.0, 0.5);  // edge x = 0 right above s
+  const RenderConfig c = parse(quad_scene(pos, {0, 0, 0}, 0.4, 0.4, 0.8,
+                                          "{bins: 80, bin_width: 0.005, start: 0.98}", 48));
+  test::PatchReference ref_int{1.0, 0.8, 8192};
+  const auto ref = ref_int.bins(V3::Zero(), test::quad_corners(pos, {0, 0, 0}, 0.4, 0.4), {}, 0.98, 0.005, 80);
+  EXPECT_LT(compare(replicate(c, 32), ref, "under edge"), 0.01);
+}
+
+TEST(EllipsoidalHardCases, TinyFarPatch) {
+  // 1 mm square at 2 m: all of it lies in one 1 cm bin; value ~ f * area.
+  const V3 pos(0.05, 0.0, 2.0);
+  const RenderConfig c = parse(quad_scene(pos, {20, 10, 0}, 0.001, 0.001, 0.8,
+                                          "{bins: 10, bin_width: 0.01, start: 3.96}", 64));
+  test::PatchReference ref_int{1.0, 0.8, 4096};
+  const auto ref = ref_int.bins(V3::Zero(), test::quad_corners(pos, {20, 10, 0}, 0.001, 0.001), {}, 3.96, 0.01, 10);
+  EXPECT_LT(compare(replicate(c, 16), ref, "tiny far"), 0.01);
+}
+
+TEST(EllipsoidalHardCases, HugeNearPatch) {
+  // 100 m quad 5 cm from the wall: the infinite-plane formula for r up to 0.5 m.
+  const RenderConfig c = parse(quad_scene(V3(0, 0, 0.05), {0, 0, 0}, 100, 100, 0.8,
+                                          "{bins: 45, bin_width: 0.02, start: 0.1}", 64));
+  const BinStats got = replicate(c, 16);
+  std::vector<double> ref(45);
+  const double k = (1 / std::numbers::pi) * (1 / std::numbers::pi) * (0.8 / std::numbers::pi);
+  for (int b = 0; b < 45; ++b) {
+    const double r0 = (0.1 + 0.02 * b) / 2, r1 = r0 + 0.01;
+    ref[b] = k * std::numbers::pi * std::pow(0.05, 4) / 3 * (std::pow(r0, -6) - std::pow(r1, -6));
+  }
+  EXPECT_LT(compare(got, ref, "huge near"), 1e-3);
+}
+
+TEST(EllipsoidalHardCases, MeshWithSliversEqualsTheSquare) {
+  // A 0.3 m square split into four triangles, one a sliver of aspect ~1e-6.
+  const auto dir = std::filesystem::temp_directory_path() / ("ellipsis_sliver" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "sliver.obj") << "v 0 0 0\nv 0.3 0 0\nv 0.3 0.3 0\nv 0 0.3 0\nv 0.15 3e-7 0\n"
+                                       "f 1 2 5\nf 1 5 4\nf 5 2 3\nf 5 3 4\n";
+  const std::string time = "{bins: 80, bin_width: 0.005, start: 0.98}";
+  const RenderConfig c = parse(
+      "scene: {objects: [{shape: mesh, mesh: sliver.obj, position: [0.05, 0.02, 0.5]}]}\n"
+      "capture: {grid: [1, 1], extent: [0.01, 0.01]}\ntime: " + time +
+      "\nrender: {method: ellipsoidal, samples: 48}\nground_truth: {enabled: false}\n", dir);
+  test::PatchReference ref_int{1.0, 0.8, 8192};
+  const auto ref = ref_int.bins(V3::Zero(), test::quad_corners(V3(0.05, 0.02, 0.5), {0, 0, 0}, 0.3, 0.3), {}, 0.98, 0.005, 80);
+  EXPECT_LT(compare(replicate(c, 32), ref, "slivers"), 0.01);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Ellipsoidal, DeterministicAcrossThreadCounts) {
+  const RenderConfig c = parse(
+      "scene: {objects: [{shape: sphere, size: 0.1, position: [0.05, 0, 0.5], tessellation: 2},"
+      "{shape: quad, size: [0.5, 0.5], position: [0, 0, 0.9], rotation: [10, 0, 0]}]}\n"
+      "capture: {grid: [6, 5]}\ntime: {bins: 128, bin_width: 0.02, start: 0.5}\n"
+      "render: {method: ellipsoidal, samples: 16, seed: 4}\nground_truth: {enabled: false}\n");
+  const RenderResult one = render(c, {1, false});
+  const RenderResult two = render(c, {2, false});
+  EXPECT_TRUE(one.capture.H == two.capture.H);
+  double total = 0;
+  for (float v : one.capture.H) total += v;
+  EXPECT_GT(total, 0);
+}
+
+TEST(Ellipsoidal, VisibilityShortcutsMatchRays) {
+  // Coplanar scene (two quads in one plane) and a single convex object: the exact shortcuts
+  // must give what one occlusion ray per connection gives (same random numbers).
+  for (const std::string& objects :
+       {std::string("[{shape: quad, size: [0.3, 0.3], position: [0.1, 0, 0.6]}, "
+                    "{shape: quad, size: [0.2, 0.4], position: [-0.3, 0.1, 0.6]}]"),
+        std::string("[{shape: box, size: [0.3, 0.2, 0.25], position: [0.1, 0, 0.6], rotation: [20, 30, 0]}]"),
+        std::string("[{shape: sphere, size: 0.2, position: [0, 0.1, 0.5], tessellation: 2}]")}) {
+    const std::string scene = "scene: {objects: " + objects +
+                              "}\ncapture: {grid: [3, 3]}\ntime: {bins: 128, bin_width: 0.01, start: 0.6}\n"
+                              "ground_truth: {enabled: false}\n";
+    const RenderConfig fast = parse(scene + "render: {method: ellipsoidal, samples: 32}\n");
+    const RenderConfig rays = parse(scene + "render: {method: ellipsoidal, samples: 32, visibility_shortcuts: false}\n");
+    const RenderConfig none = parse(scene + "render: {method: ellipsoidal, samples: 32, visibility: false}\n");
+    const auto a = render(fast, {}).capture.H, b = render(rays, {}).capture.H,
+               n = render(none, {}).capture.H;
+    double d2 = 0, r2 = 0, dn2 = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      d2 += double(a[i] - b[i]) * (a[i] - b[i]);
+      dn2 += double(n[i] - b[i]) * (n[i] - b[i]);
+      r2 += double(b[i]) * b[i];
+    }
+    ASSERT_GT(r2, 0) << objects;
+    EXPECT_LT(std::sqrt(d2 / r2), 1e-4) << objects;
+    // For the convex objects, occlusion matters (the back faces are hidden).
+    if (objects.find("quad") == std::string::npos) {
+      EXPECT_GT(std::sqrt(dn2 / r2), 0.1) << objects;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ellipsis
