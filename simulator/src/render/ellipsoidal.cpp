@@ -74,12 +74,11 @@ struct Tent {
 };
 
 struct Candidate {
-  std::uint32_t id;
+  std::uint32_t index;  // into Scratch::ids
   double lo, len;      // part of the bin inside the triangle's path-length range
   double w;            // contribution proxy
   double p;            // probability of picking it
   double cdf;          // cumulative probability up to and including it
-  Tent tent;
   double tent_lo, tent_mass;  // tent CDF at lo, and its mass over [lo, lo + len]
   double beta;                // weight of the uniform component of the tau density
 };
@@ -91,6 +90,8 @@ struct Scratch {
   std::vector<std::uint32_t> ids;            // triangles that can reach the bin window
   std::vector<PathLengthRange> ranges;       // their exact ranges, parallel to ids
   std::vector<Tent> tents;                   // their tents, parallel to ids
+  std::vector<double> base_weight;           // area x integrand proxy, parallel to ids
+  std::vector<std::uint8_t> use_tent;        // whether the tent models the triangle
   std::vector<std::uint32_t> bin_start;      // CSR buckets: bin -> slice of `members`
   std::vector<std::uint32_t> members;        // indices into ids
   std::vector<Candidate> cands;
@@ -148,6 +149,8 @@ class EllipsoidalEstimator final : public Estimator {
     sc.bin_start.assign(nb + 1, 0);
     sc.ranges.resize(sc.ids.size());
     sc.tents.resize(sc.ids.size());
+    sc.base_weight.resize(sc.ids.size());
+    sc.use_tent.resize(sc.ids.size());
     auto bin_span = [&](const PathLengthRange& r, int* a, int* b) {
       *a = std::max(k0, int(std::floor((r.min - t0) / dt)));
       *b = std::min(k1, int(std::floor((r.max - t0) / dt)));
@@ -158,6 +161,15 @@ class EllipsoidalEstimator final : public Estimator {
       std::array<double, 3> g{2 * (tri.p0 - s).norm(), 2 * (tri.p1 - s).norm(), 2 * (tri.p2 - s).norm()};
       std::sort(g.begin(), g.end());
       sc.tents[i] = {g[0], g[1], g[2]};
+      const std::uint32_t id = sc.ids[i];
+      const PathLengthRange& r = sc.ranges[i];
+      const Tent& tent = sc.tents[i];
+      // The tent fits when 2|x - s| is nearly linear over the triangle: the triangle is small
+      // against its distance (the model's error is second order in that ratio) and its nearest
+      // point is (near) a vertex. Other triangles keep the uniform density.
+      sc.use_tent[i] = tent.width() > 1e-9 * tent.g2 && tent.g0 - r.min <= 0.1 * tent.width() &&
+                       m_diameter[id] < 0.05 * r.min;
+      sc.base_weight[i] = m_area[id] * proxy(id, s, nw);
       int a, b;
       bin_span(sc.ranges[i], &a, &b);
       for (int k = a; k <= b; ++k) ++sc.bin_start[k - k0 + 1];
@@ -177,7 +189,7 @@ class EllipsoidalEstimator final : public Estimator {
       if (tau1 <= tau0) continue;
       const std::uint32_t m0 = sc.bin_start[k - k0], m1 = sc.bin_start[k - k0 + 1];
       if (m0 == m1) continue;
-      if (!build_candidates(sc, m0, m1, s, nw, tau0, tau1)) continue;
+      if (!build_candidates(sc, m0, m1, tau0, tau1)) continue;
       row[k] += sample_bin(sc, foci, s, nw, samples, rng);
     }
   }
@@ -210,30 +222,25 @@ class EllipsoidalEstimator final : public Estimator {
     return m_scene.albedo[id] * cs * cs * (cx * cx + 1e-4) / (d2 * d2);
   }
 
-  bool build_candidates(Scratch& sc, std::uint32_t m0, std::uint32_t m1, const Vec3& s,
-                        const Vec3& nw, double tau0, double tau1) const {
+  bool build_candidates(Scratch& sc, std::uint32_t m0, std::uint32_t m1, double tau0,
+                        double tau1) const {
     sc.cands.clear();
     double wsum = 0.0, lsum = 0.0;
     for (std::uint32_t m = m0; m < m1; ++m) {
       const std::uint32_t i = sc.members[m];
-      const std::uint32_t id = sc.ids[i];
       const PathLengthRange& r = sc.ranges[i];
       const double lo = std::max(tau0, r.min), hi = std::min(tau1, r.max);
       const double len = hi - lo;
       if (!(len > 0.0)) continue;  // touches the bin in a single tau: no measure
       const double span = std::max(r.max - r.min, 1e-300);
       const Tent& tent = sc.tents[i];
-      // The tent fits when 2|x - s| is nearly linear over the triangle: the triangle is small
-      // against its distance (the model's error is second order in that ratio) and its nearest
-      // point is (near) a vertex. Other triangles keep the uniform density.
-      const bool use_tent = tent.width() > 1e-9 * tent.g2 && tent.g0 - r.min <= 0.1 * tent.width() &&
-                            m_diameter[id] < 0.05 * r.min;
+      const bool use_tent = sc.use_tent[i];
       const double t_lo = use_tent ? tent.cdf(lo) : 0.0;
       const double mass = use_tent ? tent.cdf(hi) - t_lo : 0.0;
       // Area of the triangle inside the bin's shell, by the tent (plus a floor by overlap length).
       const double share = use_tent ? mass + 0.05 * len / span : len / span;
-      const double w = m_area[id] * share * proxy(id, s, nw);
-      sc.cands.push_back({id, lo, len, w, 0.0, 0.0, tent, t_lo, mass, mass > 0.0 ? 0.25 : 1.0});
+      const double w = sc.base_weight[i] * share;
+      sc.cands.push_back({i, lo, len, w, 0.0, 0.0, t_lo, mass, mass > 0.0 ? 0.25 : 1.0});
       wsum += w;
       lsum += len;
     }
@@ -273,6 +280,8 @@ class EllipsoidalEstimator final : public Estimator {
       const double u_arc = rng.next_double();
       while (j + 1 < sc.cands.size() && u >= sc.cands[j].cdf) ++j;  // u increases with i
       const Candidate& c = sc.cands[j];
+      const std::uint32_t id = sc.ids[c.index];
+      const Tent& tent = sc.tents[c.index];
       const double c_lo = j > 0 ? sc.cands[j - 1].cdf : 0.0;
       const double v = std::clamp((u - c_lo) / c.p, 0.0, 1.0);
       // tau from the mixture beta * uniform + (1 - beta) * tent, restricted to the overlap.
@@ -281,24 +290,24 @@ class EllipsoidalEstimator final : public Estimator {
         tau = c.lo + (v / c.beta) * c.len;
       } else {
         const double w = (v - c.beta) / (1.0 - c.beta);
-        tau = std::clamp(c.tent.inverse(c.tent_lo + w * c.tent_mass), c.lo, c.lo + c.len);
+        tau = std::clamp(tent.inverse(c.tent_lo + w * c.tent_mass), c.lo, c.lo + c.len);
       }
       const double pdf_tau =
-          c.beta / c.len + (c.beta < 1.0 ? (1.0 - c.beta) * c.tent.pdf(tau) / c.tent_mass : 0.0);
+          c.beta / c.len + (c.beta < 1.0 ? (1.0 - c.beta) * tent.pdf(tau) / c.tent_mass : 0.0);
       if (!(pdf_tau > 0.0)) continue;
       EllipseSection sec;
-      if (!compute_section(prepare_section(foci, m_bvh.triangle(c.id)), tau, &sec)) continue;
+      if (!compute_section(prepare_section(foci, m_bvh.triangle(id)), tau, &sec)) continue;
       ArcSample smp;
       if (!sample_arcs(sec, u_arc, &smp)) continue;
       const Vec3 d = smp.x - s;
       const double d2 = d.squaredNorm();
       const double cs = nw.dot(d);
       if (!(cs > 0.0) || !(d2 > 0.0)) continue;
-      const double cx = m_normal[c.id].dot(d);
+      const double cx = m_normal[id].dot(d);
       // f = (rho_w/pi)^2 (rho/pi) cos_s^2 cos_x^2 / d^4 with cos = (n . d) / |d|.
-      const double f = m_k * m_scene.albedo[c.id] * (cs * cs) * (cx * cx) / ((d2 * d2) * (d2 * d2));
+      const double f = m_k * m_scene.albedo[id] * (cs * cs) * (cx * cx) / ((d2 * d2) * (d2 * d2));
       if (!(f > 0.0)) continue;
-      if (!visible(c.id, s, smp.x)) continue;
+      if (!visible(id, s, smp.x)) continue;
       sum += f * smp.weight() / (c.p * pdf_tau);
     }
     return sum;

@@ -16,7 +16,9 @@ struct EmbreeScene::Impl {
 };
 
 EmbreeScene::EmbreeScene(const Scene& scene) : m_impl(std::make_unique<Impl>()) {
-  m_impl->device = rtcNewDevice("threads=1");  // building is cheap; queries run on our threads
+  // No "threads=N" config: with its TBB backend Embree would install a global TBB limit of N
+  // for the device's lifetime, serialising our own parallel loops.
+  m_impl->device = rtcNewDevice(nullptr);
   if (!m_impl->device) throw RuntimeError("Embree: cannot create a device");
   m_impl->scene = rtcNewScene(m_impl->device);
   rtcSetSceneFlags(m_impl->scene, RTC_SCENE_FLAG_ROBUST);
