@@ -1,6 +1,7 @@
 // `ellipsis reconstruct` and `ellipsis evaluate` end to end: outputs, exit statuses, located
 // errors for bad --set keys.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -31,7 +32,9 @@ Output run(const std::string& args) {
 class ReconstructCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    m_dir = fs::temp_directory_path() / "ellipsis_test_cmd_reconstruct";
+    // One directory per test process: CTest runs the tests of this fixture in parallel.
+    m_dir = fs::temp_directory_path() /
+            ("ellipsis_test_cmd_reconstruct_" + std::to_string(getpid()));
     fs::remove_all(m_dir);
     fs::create_directories(m_dir);
     // A point scatterer at (0.1, 0, 0.5) on a 16 x 16 grid: confocal paths 2|p - s|, each

@@ -1,5 +1,6 @@
 // The typed config layer: defaults, located errors (file:line:column), overrides, paths.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -109,7 +110,7 @@ TEST(Config, OverrideErrorsNameTheOverride) {
 }
 
 TEST(Config, PathsAreRelativeToTheConfigFile) {
-  const auto dir = std::filesystem::temp_directory_path() / "ellipsis_test_config_paths";
+  const auto dir = std::filesystem::temp_directory_path() / ("ellipsis_test_config_paths_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir / "sub");
   const auto file = dir / "sub" / "scene.yaml";
   std::ofstream(file) << "scene:\n  objects:\n    - shape: mesh\n      mesh: meshes/m.obj\n"

@@ -1,6 +1,7 @@
 // Reconstruction file (round trip, depth maps, image orientation) and evaluation against a
 // hand-made ground truth with hand-computed statistics.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -58,7 +59,7 @@ TEST(DepthMaps, ImageIsTheViewFromTheWallWithYUp) {
 TEST(ReconstructionFile, RoundTrip) {
   const Volume v = hand_made_volume();
   const DepthMaps m = compute_depth_maps(v);
-  const auto path = std::filesystem::temp_directory_path() / "ellipsis_test_recon_rt.h5";
+  const auto path = std::filesystem::temp_directory_path() / ("ellipsis_test_recon_rt_" + std::to_string(getpid()) + ".h5");
   write_reconstruction(v, m, path);
   const ReconstructionFile r = read_reconstruction(path);
   EXPECT_EQ(r.volume.data, v.data);

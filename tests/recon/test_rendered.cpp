@@ -1,6 +1,7 @@
 // Reconstruction of captures made by the renderer: a square patch at a known depth, evaluated
 // against the renderer's ground truth, and the same capture through two file layouts.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -72,7 +73,7 @@ double relative_l2(const Volume& a, const Volume& b) {
 
 TEST(ReadersAgree, OurLayoutAndZaragozaLayoutReconstructToTheSameVolume) {
   const RenderResult r = render_patch(64);
-  const auto dir = std::filesystem::temp_directory_path() / "ellipsis_test_readers_agree";
+  const auto dir = std::filesystem::temp_directory_path() / ("ellipsis_test_readers_agree_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   write_tal_capture(r.capture, dir / "ours.h5");
   write_zaragoza_capture(r.capture, dir / "zaragoza.h5");

@@ -1,6 +1,7 @@
 // Scenes: shapes (exact areas and placement), the rotation convention, mesh loading (OBJ, PLY)
 // and its failures, zero-area triangles, Embree ray queries.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -28,7 +29,7 @@ RenderConfig parse(const std::string& text, const std::filesystem::path& base = 
 }
 
 std::filesystem::path temp_dir() {
-  const auto d = std::filesystem::temp_directory_path() / "ellipsis_test_scene";
+  const auto d = std::filesystem::temp_directory_path() / ("ellipsis_test_scene_" + std::to_string(getpid()));
   std::filesystem::create_directories(d);
   return d;
 }
