@@ -16,7 +16,7 @@ add_library(ellipsis_sim STATIC ${_sim_srcs})
 target_include_directories(ellipsis_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 ellipsis_warnings(ellipsis_sim)
 target_link_libraries(ellipsis_sim PUBLIC ellipsis_core ellipsis_geometry ellipsis_io
-                                   PRIVATE embree assimp::assimp)
+                                   PRIVATE embree assimp::assimp ellipsis::opencv)
 # Where the built-in default scene (configs/default.yaml and its meshes) is found; overridable at
 # run time with the ELLIPSIS_CONFIG_DIR environment variable.
 target_compile_definitions(ellipsis_core PRIVATE ELLIPSIS_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")

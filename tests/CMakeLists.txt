@@ -24,7 +24,8 @@ ellipsis_room_tests(test_geometry geometry ellipsis_geometry)
 # independently of our readers.
 ellipsis_room_tests(test_io io ellipsis_io ellipsis::hdf5 PkgConfig::MATIO ellipsis::opencv)
 ellipsis_room_tests(test_scene scene ellipsis_sim)
-ellipsis_room_tests(test_render render ellipsis_sim)
+# test_render also decodes the bench's PNG plot (OpenCV) independently of the writer.
+ellipsis_room_tests(test_render render ellipsis_sim ellipsis::opencv)
 ellipsis_room_tests(test_recon recon ellipsis_recon ellipsis_sim)
 ellipsis_room_tests(test_apps apps ellipsis_io)
 if(TARGET test_apps)

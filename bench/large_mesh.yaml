@@ -1,0 +1,17 @@
+# Bench: cost against triangle count. A sphere of tessellation 7 (327680 triangles, radius
+# 0.25 m) behind a quad occluder (so visibility rays are needed), 8x8 scan, 64 bins of 2 cm.
+# At the estimators' speeds of the first measurement the path tracer is the cheaper way to a
+# low error here (the ellipsoidal sampler's cost grows with the triangles a bin meets), so it
+# computes the reference; its error is estimated and recorded like any other.
+scene:
+  objects:
+    - {shape: sphere, size: [0.25], tessellation: 7, position: [0.0, 0.0, 0.7], albedo: 0.8}
+    - {shape: quad, size: [0.15, 0.15], position: [-0.1, 0.0, 0.3], albedo: 0.8}
+capture: {grid: [8, 8], extent: [0.8, 0.8]}
+time: {bins: 64, bin_width: 0.02, start: 0.6}
+ground_truth: {enabled: false}
+bench:
+  ladder:
+    pathtrace: [1024, 4096, 16384, 65536, 262144, 1048576]
+    ellipsoidal: [1, 2, 4]
+  reference: {method: pathtrace, samples: 16777216}

@@ -1,0 +1,147 @@
+// The bench ladder: the reference first (cached), then every rung of every method, `repeats`
+// independent seeds each. A rung's time is the renderer's own `seconds_render` (wall time of the
+// estimator passes; the scene build is reported apart, as it is paid once per scene whatever the
+// budget). Run seeds are 1 + repeat + 1000 * rung, disjoint from the reference's; each method's
+// ladder starts with one untimed warm-up render.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+#include <thread>
+
+#include "ellipsis/render/renderer.h"
+#include "ellipsis/render/speed_bench.h"
+
+namespace ellipsis {
+
+namespace {
+
+std::string trim(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ' || s.back() == '\t')) s.pop_back();
+  std::size_t i = 0;
+  while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
+  return s.substr(i);
+}
+
+struct Rung {
+  BudgetKind kind;
+  double budget;
+};
+
+BenchRun run_rung(const BenchConfig& config, const BenchLadder& ladder, const Rung& rung,
+                  int rung_index, const BenchReference& ref, const BenchOptions& options) {
+  BenchRun run;
+  run.method = ladder.method;
+  run.kind = rung.kind;
+  run.budget = rung.budget;
+  run.repeats = config.bench.repeats;
+  double e2 = 0;
+  for (int r = 0; r < config.bench.repeats; ++r) {
+    RenderConfig c = config.render;
+    c.render.method = ladder.method;
+    if (rung.kind == BudgetKind::Samples) {
+      c.render.samples = (long long)rung.budget;
+      c.render.time_budget = 0;
+    } else {
+      c.render.samples = ladder.pass_samples;
+      c.render.time_budget = rung.budget;
+    }
+    c.render.seed = 1 + (unsigned long long)r + 1000ULL * (unsigned long long)rung_index;
+    c.ground_truth.enabled = false;
+    c.output.previews = false;
+    RenderOptions opt;
+    opt.threads = options.threads;
+    const RenderResult res = render(c, opt);
+    const ErrorMetrics m = compare_to_reference(res.capture.H, ref.H);
+    e2 += m.rel_l2 * m.rel_l2;
+    run.max_bin += m.max_bin;
+    run.rel_sum += m.rel_sum;
+    run.seconds += res.stats.seconds_render;
+    run.seconds_scene += res.stats.seconds_scene;
+    run.samples = res.stats.samples_per_point;  // the same for every repeat of a sample rung
+    run.threads = res.stats.threads;
+    run.triangles = res.stats.triangles;
+  }
+  const double n = double(config.bench.repeats);
+  run.rel_l2 = std::sqrt(e2 / n);
+  run.rel_l2_corrected =
+      std::sqrt(std::max(0.0, run.rel_l2 * run.rel_l2 - ref.rel_l2_error * ref.rel_l2_error));
+  run.max_bin /= n;
+  run.rel_sum /= n;
+  run.seconds /= n;
+  run.seconds_scene /= n;
+  return run;
+}
+
+}  // namespace
+
+MachineInfo current_machine() {
+  MachineInfo m;
+  m.hardware_threads = std::thread::hardware_concurrency();
+  std::ifstream cpu("/proc/cpuinfo");
+  for (std::string line; std::getline(cpu, line);) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) m.cpu_model = trim(line.substr(colon + 1));
+      break;
+    }
+  }
+  if (m.cpu_model.empty()) m.cpu_model = "unknown";
+  std::ifstream load("/proc/loadavg");
+  std::getline(load, m.load_average);
+  m.load_average = trim(m.load_average);
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  m.date_utc = buf;
+  return m;
+}
+
+BenchReport run_speed_bench(const BenchConfig& config, const BenchOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const BenchSettings& s = config.bench;
+  BenchReport report;
+  report.name = config.name;
+  report.config_yaml = to_yaml(config.render);
+  report.scan_points = config.render.capture.grid[0] * config.render.capture.grid[1];
+  report.bins = config.render.time.bins;
+
+  const std::filesystem::path cache = options.cache_dir      ? *options.cache_dir
+                                      : !s.cache_dir.empty() ? s.cache_dir
+                                                             : default_reference_cache_dir();
+  report.reference = get_reference(config.render, s.reference_method, s.reference_samples, cache,
+                                   options.threads, options.log);
+
+  for (const BenchLadder& ladder : s.ladders) {
+    std::vector<Rung> rungs;
+    for (long long n : ladder.samples) rungs.push_back({BudgetKind::Samples, double(n)});
+    for (double t : ladder.time_budgets) rungs.push_back({BudgetKind::Seconds, t});
+    // One untimed render of the first rung: the first render of a process pays for the thread
+    // pool's start and cold caches, which would otherwise land on the coarsest rung.
+    if (!rungs.empty())
+      (void)run_rung(config, ladder, rungs.front(), 999, report.reference, options);
+    for (std::size_t i = 0; i < rungs.size(); ++i) {
+      const BenchRun run = run_rung(config, ladder, rungs[i], int(i), report.reference, options);
+      report.threads = run.threads;
+      if (options.log)
+        options.log(
+            fmt::format("{:<11} {} {:>8g}: {:8.3f} s, {:>7} samples, rel L2 {:.3e}, "
+                        "max bin {:.3e}",
+                        to_string(run.method), to_string(run.kind), run.budget, run.seconds,
+                        run.samples, run.rel_l2, run.max_bin));
+      report.runs.push_back(run);
+    }
+  }
+  report.reference.H.clear();
+  report.reference.H.shrink_to_fit();
+  report.machine = current_machine();
+  report.total_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+}  // namespace ellipsis

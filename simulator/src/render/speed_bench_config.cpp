@@ -1,0 +1,150 @@
+// The `bench:` section of a bench config. Keys and defaults:
+//
+//   bench:
+//     methods: [pathtrace, ellipsoidal]  # estimators to ladder, in this order
+//     ladder:                            # render.samples per rung, strictly increasing
+//       pathtrace: [64, 128, ..., 4096]  #   default: doubling 64 .. 4096 (7 rungs)
+//       ellipsoidal: [1, 2, ..., 64]     #   default: doubling 1 .. 64 (7 rungs)
+//     time_ladder:                       # optional extra rungs by render.time_budget (s)
+//       pathtrace: [0.5, 1, 2]
+//     pass_samples:                      # render.samples per pass of a time-budget rung
+//       pathtrace: 64                    #   default: the method's first sample rung
+//     reference:
+//       method: ellipsoidal              # the lower-variance estimator (default ellipsoidal)
+//       samples: 0                       # total over its two halves; 0 = 8 x its top rung
+//     repeats: 1                         # independent seeds per rung (1..100)
+//     cache_dir: ""                      # reference cache; "" = default_reference_cache_dir()
+//
+// The section is removed from the YAML tree before the rest is parsed as a render config.
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+
+#include "ellipsis/render/speed_bench.h"
+
+namespace ellipsis {
+
+namespace {
+
+RenderMethod method_from(const ConfigNode& n, const std::string& name) {
+  if (name == "pathtrace") return RenderMethod::Pathtrace;
+  if (name == "ellipsoidal") return RenderMethod::Ellipsoidal;
+  n.fail(fmt::format("'{}' is not one of: pathtrace, ellipsoidal", name));
+}
+
+std::vector<long long> default_ladder(RenderMethod m) {
+  std::vector<long long> out;
+  const long long lo = m == RenderMethod::Pathtrace ? 64 : 1;
+  for (long long s = lo; s <= lo * 64; s *= 2) out.push_back(s);
+  return out;
+}
+
+template <typename T>
+void check_increasing(const ConfigNode& n, const std::vector<T>& v) {
+  if (v.empty()) n.fail("expected a non-empty list");
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!(v[i] > 0)) n.fail(fmt::format("budget {} must be > 0", v[i]));
+    if (i > 0 && !(v[i] > v[i - 1])) n.fail("budgets must be strictly increasing (coarse to fine)");
+  }
+}
+
+// A map keyed by method names that must all be among `methods`.
+void check_method_map(const ConfigNode& n, const std::vector<RenderMethod>& methods) {
+  n.expect_keys({"pathtrace", "ellipsoidal"});
+  for (const char* key : {"pathtrace", "ellipsoidal"}) {
+    if (!n.has(key)) continue;
+    const RenderMethod m = method_from(n, key);
+    if (std::find(methods.begin(), methods.end(), m) == methods.end())
+      n.child(key).fail(fmt::format("'{}' is not in bench.methods", key));
+  }
+}
+
+}  // namespace
+
+const char* to_string(BudgetKind kind) {
+  return kind == BudgetKind::Samples ? "samples" : "seconds";
+}
+
+BenchSettings parse_bench_settings(const ConfigNode& bench) {
+  bench.expect_keys(
+      {"methods", "ladder", "time_ladder", "pass_samples", "reference", "repeats", "cache_dir"});
+  BenchSettings s;
+
+  std::vector<RenderMethod> methods{RenderMethod::Pathtrace, RenderMethod::Ellipsoidal};
+  const ConfigNode mn = bench.child("methods");
+  if (mn.defined()) {
+    if (!mn.is_sequence() || mn.size() == 0) mn.fail("expected a non-empty list of methods");
+    methods.clear();
+    for (std::size_t i = 0; i < mn.size(); ++i) {
+      const ConfigNode e = mn.element(i);
+      const RenderMethod m = method_from(e, e.as_string());
+      if (std::find(methods.begin(), methods.end(), m) != methods.end()) e.fail("listed twice");
+      methods.push_back(m);
+    }
+  }
+
+  const ConfigNode ladder = bench.child("ladder"), tl = bench.child("time_ladder"),
+                   ps = bench.child("pass_samples");
+  check_method_map(ladder, methods);
+  check_method_map(tl, methods);
+  check_method_map(ps, methods);
+  for (RenderMethod m : methods) {
+    BenchLadder l;
+    l.method = m;
+    const char* key = to_string(m);
+    const ConfigNode ln = ladder.child(key);
+    if (ln.defined()) {
+      l.samples = ln.as_ints();
+      check_increasing(ln, l.samples);
+    } else if (!tl.has(key)) {
+      l.samples = default_ladder(m);
+    }
+    const ConfigNode tn = tl.child(key);
+    if (tn.defined()) {
+      l.time_budgets = tn.as_doubles();
+      check_increasing(tn, l.time_budgets);
+      for (double t : l.time_budgets)
+        if (t > 1e5) tn.fail("time budgets must be <= 1e5 s");
+    }
+    l.pass_samples = ps.get_int(
+        key, l.samples.empty() ? default_ladder(m).front() : l.samples.front(), 1, 1LL << 40);
+    s.ladders.push_back(std::move(l));
+  }
+
+  const ConfigNode ref = bench.child("reference");
+  ref.expect_keys({"method", "samples"});
+  s.reference_method = method_from(
+      ref.child("method"), ref.get_choice("method", "ellipsoidal", {"ellipsoidal", "pathtrace"}));
+  s.reference_samples = ref.get_int("samples", 0, 0, 1LL << 40);
+  if (s.reference_samples == 1)
+    ref.child("samples").fail("the reference needs >= 2 samples (two halves)");
+  if (s.reference_samples == 0) {
+    long long top = default_ladder(s.reference_method).back();
+    for (const auto& l : s.ladders)
+      if (l.method == s.reference_method && !l.samples.empty()) top = l.samples.back();
+    s.reference_samples = 8 * top;
+  }
+  s.repeats = int(bench.get_int("repeats", 1, 1, 100));
+  s.cache_dir = bench.get_path("cache_dir", {});
+  return s;
+}
+
+BenchConfig load_bench_config(const std::filesystem::path& path,
+                              const std::vector<std::string>& overrides) {
+  auto doc = ConfigDocument::load_file(path);
+  for (const auto& o : overrides) doc->apply_override(o);
+  const ConfigNode root = ConfigNode::root(doc);
+  // Parse the bench section first, then take it out of the tree so that parse_render_config sees
+  // an ordinary render config. yaml-cpp nodes are references into one shared tree: removing
+  // through a copy of the root removes the key from the document itself.
+  BenchConfig c;
+  c.bench = parse_bench_settings(root.child("bench"));
+  YAML::Node tree = doc->root();
+  tree.remove("bench");
+  c.render = parse_render_config(root);
+  c.name = path.stem().string();
+  return c;
+}
+
+}  // namespace ellipsis

@@ -1,0 +1,197 @@
+// The converged reference of a bench scene: rendered with one estimator at a high budget as two
+// independent halves A and B (seeds kSeedA, kSeedB, which no ladder run uses), stored as their
+// mean, with its own relative L2 error estimated as ||A - B|| / 2 / ||(A + B) / 2||
+// (half_difference_error). That estimate covers the reference's variance, not a bias of its
+// estimator; the bench's other estimator, converging to the same values, is the check of that.
+//
+// Cache: <cache_dir>/<key>.ref (binary: magic, identity text, metadata, float32 H) and
+// <key>.yaml (the identity, for people). key = FNV-1a 64 of reference_identity(), and the
+// identity is stored in the file and compared on load, so a hash collision cannot serve a wrong
+// reference. Writes are atomic.
+#include <fmt/format.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "ellipsis/core/error.h"
+#include "ellipsis/io/atomic_file.h"
+#include "ellipsis/render/renderer.h"
+#include "ellipsis/render/speed_bench.h"
+
+namespace ellipsis {
+
+namespace {
+
+constexpr unsigned long long kSeedA = 0x5eed0000aULL, kSeedB = 0x5eed0000bULL;
+constexpr char kMagic[8] = {'E', 'L', 'L', 'R', 'E', 'F', '0', '1'};
+
+std::string file_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return "<missing>";
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+template <typename T>
+void put(std::ostream& out, const T& v) {
+  out.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <typename T>
+bool get(std::istream& in, T& v) {
+  return bool(in.read(reinterpret_cast<char*>(&v), sizeof(T)));
+}
+
+RenderConfig reference_config(const RenderConfig& render, RenderMethod method, long long samples) {
+  RenderConfig c = render;
+  c.render.method = method;
+  c.render.samples = samples;
+  c.render.time_budget = 0;
+  c.render.seed = 0;
+  c.output.path = "";
+  c.output.previews = false;
+  c.ground_truth.enabled = false;
+  c.ground_truth.resolution = {1, 1};
+  c.ground_truth.extent = {1, 1};
+  c.source = "";
+  return c;
+}
+
+std::optional<BenchReference> load_cached(const std::filesystem::path& file,
+                                          const std::string& identity) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return std::nullopt;
+  char magic[8];
+  if (!in.read(magic, 8) || std::memcmp(magic, kMagic, 8) != 0) return std::nullopt;
+  std::uint64_t len = 0;
+  if (!get(in, len) || len > (1u << 26)) return std::nullopt;
+  std::string id(len, '\0');
+  if (!in.read(id.data(), std::streamsize(len)) || id != identity) return std::nullopt;
+  BenchReference r;
+  std::int32_t method = 0;
+  std::uint64_t n = 0;
+  if (!get(in, method) || !get(in, r.samples) || !get(in, r.rel_l2_error) || !get(in, r.seconds) ||
+      !get(in, n) || n > (1ULL << 34))
+    return std::nullopt;
+  r.method = method == 0 ? RenderMethod::Pathtrace : RenderMethod::Ellipsoidal;
+  r.H.resize(n);
+  if (!in.read(reinterpret_cast<char*>(r.H.data()), std::streamsize(n * sizeof(float))))
+    return std::nullopt;
+  r.from_cache = true;
+  r.file = file;
+  return r;
+}
+
+void store(const BenchReference& r, const std::string& identity,
+           const std::filesystem::path& file) {
+  {
+    AtomicFile af(file);
+    std::ofstream out(af.temp_path(), std::ios::binary);
+    out.write(kMagic, 8);
+    put(out, std::uint64_t(identity.size()));
+    out.write(identity.data(), std::streamsize(identity.size()));
+    put(out, std::int32_t(r.method == RenderMethod::Pathtrace ? 0 : 1));
+    put(out, r.samples);
+    put(out, r.rel_l2_error);
+    put(out, r.seconds);
+    put(out, std::uint64_t(r.H.size()));
+    out.write(reinterpret_cast<const char*>(r.H.data()),
+              std::streamsize(r.H.size() * sizeof(float)));
+    out.close();
+    if (!out) throw RuntimeError(fmt::format("cannot write reference cache '{}'", file.string()));
+    af.commit();
+  }
+  std::filesystem::path side = file;
+  side.replace_extension(".yaml");
+  AtomicFile af(side);
+  std::ofstream out(af.temp_path());
+  out << "# ellipsis bench reference: " << to_string(r.method) << ", " << r.samples
+      << " samples, estimated relative L2 error " << fmt::format("{:.3e}", r.rel_l2_error)
+      << ", rendered in " << fmt::format("{:.1f}", r.seconds) << " s\n"
+      << identity;
+  out.close();
+  if (!out) throw RuntimeError(fmt::format("cannot write '{}'", side.string()));
+  af.commit();
+}
+
+}  // namespace
+
+std::string hash_hex(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a 64 offset basis
+  for (unsigned char ch : text) {
+    h ^= ch;
+    h *= 1099511628211ULL;  // FNV prime
+  }
+  return fmt::format("{:016x}", h);
+}
+
+std::string reference_identity(const RenderConfig& render, RenderMethod method, long long samples) {
+  std::string id = "# reference identity v1\n" + to_yaml(reference_config(render, method, samples));
+  id += "\nmesh_files:\n";
+  for (const auto& o : render.objects)
+    if (o.shape == ShapeKind::Mesh)
+      id += fmt::format("  - {{path: '{}', fnv1a: {}}}\n", o.mesh.string(),
+                        hash_hex(file_bytes(o.mesh)));
+  return id;
+}
+
+std::filesystem::path default_reference_cache_dir() {
+  if (const char* d = std::getenv("ELLIPSIS_BENCH_CACHE"); d && *d) return d;
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x)
+    return std::filesystem::path(x) / "ellipsis" / "bench_ref";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return std::filesystem::path(home) / ".cache" / "ellipsis" / "bench_ref";
+  return std::filesystem::temp_directory_path() / "ellipsis_bench_ref";
+}
+
+BenchReference get_reference(const RenderConfig& render, RenderMethod method, long long samples,
+                             const std::filesystem::path& cache_dir, int threads,
+                             const BenchLog& log) {
+  if (samples < 2) throw InputError("bench: the reference needs at least 2 samples");
+  const std::string identity = reference_identity(render, method, samples);
+  const std::string key = hash_hex(identity);
+  std::filesystem::path file;
+  if (!cache_dir.empty()) {
+    file = cache_dir / (key + ".ref");
+    if (auto cached = load_cached(file, identity)) {
+      cached->key = key;
+      if (log)
+        log(fmt::format("reference: cached {} ({} {} samples, error {:.2e})", file.string(),
+                        to_string(method), cached->samples, cached->rel_l2_error));
+      return *cached;
+    }
+  }
+  if (log)
+    log(fmt::format("reference: rendering {} with {} samples (two halves)", to_string(method),
+                    samples));
+  RenderConfig c = reference_config(render, method, samples / 2);
+  RenderOptions opt;
+  opt.threads = threads;
+  c.render.seed = kSeedA;
+  RenderResult a = ellipsis::render(c, opt);
+  c.render.seed = kSeedB;
+  const RenderResult b = ellipsis::render(c, opt);
+
+  BenchReference r;
+  r.method = method;
+  r.samples = 2 * (samples / 2);
+  r.rel_l2_error = half_difference_error(a.capture.H, b.capture.H);
+  r.seconds = a.stats.seconds_render + b.stats.seconds_render;
+  r.key = key;
+  r.H = std::move(a.capture.H);
+  for (std::size_t i = 0; i < r.H.size(); ++i)
+    r.H[i] = float(0.5 * (double(r.H[i]) + b.capture.H[i]));
+  if (!cache_dir.empty()) {
+    store(r, identity, file);
+    r.file = file;
+    if (log)
+      log(fmt::format("reference: stored {} (error {:.2e}, {:.1f} s)", file.string(),
+                      r.rel_l2_error, r.seconds));
+  }
+  return r;
+}
+
+}  // namespace ellipsis
