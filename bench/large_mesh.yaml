@@ -13,5 +13,5 @@ ground_truth: {enabled: false}
 bench:
   ladder:
     pathtrace: [1024, 4096, 16384, 65536, 262144, 1048576]
-    ellipsoidal: [1, 2, 4]
+    ellipsoidal: [1, 4, 16, 64, 256]
   reference: {method: pathtrace, samples: 16777216}
