@@ -5,11 +5,15 @@
 #include <limits>
 #include <numbers>
 
+#include "ellipsis/geometry/closest_point.h"
+
 namespace ellipsis {
 
 SectionSetup prepare_section(const Foci& foci, const Triangle& tri) {
   SectionSetup s;
-  s.range = path_length_range(foci.f1, foci.f2, tri);
+  // The confocal sphere (h = 0) has a closed-form exact range (closest point on the triangle).
+  s.range = foci.h == 0.0 ? sphere_path_length_range(foci.f1, tri)
+                          : path_length_range(foci.f1, foci.f2, tri);
   const double two_h = 2.0 * foci.h;
   s.excess_min = s.range.min - two_h;
   // Within rounding of 0 (L evaluated at a point of the focal segment): the true minimum may be
