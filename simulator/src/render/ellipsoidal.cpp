@@ -20,8 +20,9 @@
 // Visibility shortcuts (exact, render.visibility still true): if all triangles lie in one
 // plane, no segment s -> x can be blocked (it meets the plane only at x); if the scene is a
 // single closed convex object (box or sphere), x is visible iff its face's outward normal faces
-// s (the segment then stays in the open half-space outside that face, which holds the whole
-// object's complement side). Otherwise one Embree occlusion ray per sample.
+// s (the segment then stays in the open half-space in front of that face, which the convex
+// object does not enter; otherwise it enters the object right at x). Otherwise one Embree
+// occlusion ray per sample.
 #include <tbb/enumerable_thread_specific.h>
 
 #include <algorithm>
