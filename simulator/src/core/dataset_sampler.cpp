@@ -1,0 +1,293 @@
+// The dataset config (every key's default is written where it is read, below) and the scene
+// sampler. Scene i uses its own generator Pcg32(seed, i), so scenes can be drawn in any order,
+// on any machine, and scene i never changes when N grows.
+#include "ellipsis/core/dataset_sampler.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "ellipsis/core/rng.h"
+
+namespace ellipsis {
+namespace {
+
+constexpr double kDepthMargin = 1e-3;  // metres between the wall and the closest bounding sphere
+
+Range get_range(const ConfigNode& n, std::string_view key, Range fallback, double lo, double hi) {
+  const Range r = n.get_doubles<2>(key, fallback);
+  if (!(r[0] <= r[1])) n.child(key).fail("a range [lo, hi] needs lo <= hi");
+  if (r[0] < lo || r[1] > hi) n.child(key).fail(fmt::format("range must lie in [{}, {}]", lo, hi));
+  return r;
+}
+
+LibraryEntry parse_entry(const ConfigNode& n, const MeshBoxFn& mesh_box) {
+  n.expect_keys({"shape", "size", "mesh", "tessellation", "weight"});
+  LibraryEntry e;
+  ObjectConfig& o = e.shape;
+  o.where = n.location();
+  // shape: defaults to mesh when a `mesh` file is given, else required.
+  if (!n.has("shape") && !n.has("mesh")) n.fail("a library entry needs 'shape' or 'mesh'");
+  const std::string shape =
+      n.get_choice("shape", "mesh", {"quad", "disk", "box", "sphere", "mesh"});
+  // size: the shape's proportions, as in a render config (quad [w, h] default [1, 1]; disk
+  // radius 0.5; box [x, y, z] default [1, 1, 1]; sphere radius 0.5); the sampled `size` range
+  // then sets the scale.
+  std::size_t want = 0;
+  if (shape == "quad") {
+    o.shape = ShapeKind::Quad;
+    o.size = {1, 1};
+    want = 2;
+  } else if (shape == "disk") {
+    o.shape = ShapeKind::Disk;
+    o.size = {0.5};
+    want = 1;
+  } else if (shape == "box") {
+    o.shape = ShapeKind::Box;
+    o.size = {1, 1, 1};
+    want = 3;
+  } else if (shape == "sphere") {
+    o.shape = ShapeKind::Sphere;
+    o.size = {0.5};
+    want = 1;
+  } else
+    o.shape = ShapeKind::Mesh;
+  const ConfigNode size = n.child("size");
+  if (size.defined()) {
+    if (want == 0) size.fail("a mesh has no 'size'; the dataset's size range scales it");
+    o.size = size.as_doubles();
+    if (o.size.size() != want)
+      size.fail(fmt::format("a {} takes {} size value{}", shape, want, want > 1 ? "s" : ""));
+    for (double s : o.size)
+      if (!(s > 0.0 && s < 1e6)) size.fail("sizes must be > 0");
+  }
+  if (o.shape == ShapeKind::Mesh) {
+    if (!n.has("mesh")) n.fail("shape 'mesh' needs a 'mesh' file (OBJ or PLY)");
+    // Absolute, so the sampled configs work wherever they are written.
+    o.mesh = std::filesystem::absolute(n.get_path("mesh", {})).lexically_normal();
+    if (!mesh_box) n.child("mesh").fail("meshes are not available here (no mesh reader)");
+    e.box = mesh_box(o.mesh, n.child("mesh").location());
+    if (!(std::max({e.box[0], e.box[1], e.box[2]}) > 0))
+      n.child("mesh").fail("the mesh has an empty bounding box");
+  } else {
+    if (n.has("mesh")) n.child("mesh").fail("'mesh' is only valid with shape: mesh");
+    switch (o.shape) {
+      case ShapeKind::Quad:
+        e.box = {o.size[0], o.size[1], 0.0};
+        break;
+      case ShapeKind::Disk:
+      case ShapeKind::Sphere:
+        e.box = {2 * o.size[0], 2 * o.size[0], o.shape == ShapeKind::Sphere ? 2 * o.size[0] : 0.0};
+        break;
+      default:
+        e.box = {o.size[0], o.size[1], o.size[2]};
+        break;
+    }
+  }
+  // tessellation: as in a render config (disk rim segments, default 64; sphere level, 4).
+  if (o.shape == ShapeKind::Disk)
+    o.tessellation = int(n.get_int("tessellation", 64, 8, 1 << 16));
+  else if (o.shape == ShapeKind::Sphere)
+    o.tessellation = int(n.get_int("tessellation", 4, 0, 7));
+  else if (n.has("tessellation"))
+    n.child("tessellation").fail("only disks and spheres take 'tessellation'");
+  // weight (default 1): relative probability of drawing this entry.
+  e.weight = n.get_double("weight", 1.0, 0.0, 1e9);
+  return e;
+}
+
+// `fallback` supplies the defaults: the built-in prior for objects, the objects' prior (with
+// count [0, 0], small dark procedural shapes) for distractors.
+ObjectPrior parse_prior(const ConfigNode& n, const ObjectPrior& fallback, const MeshBoxFn& mesh_box,
+                        long long max_count_lo) {
+  n.expect_keys({"library", "count", "size", "albedo", "depth", "lateral", "rotation"});
+  ObjectPrior p = fallback;
+  const ConfigNode lib = n.child("library");
+  if (lib.defined()) {
+    if (!lib.is_sequence() || lib.size() == 0) lib.fail("expected a non-empty list of entries");
+    p.library.clear();
+    double total = 0;
+    for (std::size_t i = 0; i < lib.size(); ++i) {
+      p.library.push_back(parse_entry(lib.element(i), mesh_box));
+      total += p.library.back().weight;
+    }
+    if (!(total > 0)) lib.fail("the weights sum to 0");
+  }
+  p.count = n.get_ints<2>("count", fallback.count, max_count_lo, 64);
+  if (p.count[0] > p.count[1]) n.child("count").fail("a range [lo, hi] needs lo <= hi");
+  p.size = get_range(n, "size", fallback.size, 1e-4, 100);
+  p.albedo = get_range(n, "albedo", fallback.albedo, 0.0, 1.0);
+  p.depth = get_range(n, "depth", fallback.depth, 0.0, 1e3);
+  p.lateral = get_range(n, "lateral", fallback.lateral, -1e3, 1e3);
+  const ConfigNode rot = n.child("rotation");
+  rot.expect_keys({"x", "y", "z"});
+  p.rotation[0] = get_range(rot, "x", fallback.rotation[0], -360, 360);
+  p.rotation[1] = get_range(rot, "y", fallback.rotation[1], -360, 360);
+  p.rotation[2] = get_range(rot, "z", fallback.rotation[2], -360, 360);
+  return p;
+}
+
+double uniform(Pcg32& rng, const Range& r) {
+  return r[0] + (r[1] - r[0]) * rng.next_double();
+}
+
+const LibraryEntry& pick(Pcg32& rng, const std::vector<LibraryEntry>& library) {
+  double total = 0;
+  for (const auto& e : library) total += e.weight;
+  double u = rng.next_double() * total;
+  for (const auto& e : library) {
+    if (u < e.weight) return e;
+    u -= e.weight;
+  }
+  return library.back();
+}
+
+// Draws `count` objects of one prior into `out`; false if a path would leave the time bins.
+bool draw_objects(Pcg32& rng, const ObjectPrior& p, const RenderConfig& base,
+                  std::vector<ObjectConfig>& out) {
+  if (p.library.empty()) return true;
+  const double span = double(p.count[1] - p.count[0] + 1);
+  const long long count = std::min(p.count[1], p.count[0] + (long long)(rng.next_double() * span));
+  const double t_lo = base.time.start;
+  const double t_hi = base.time.start + base.time.bins * base.time.bin_width;
+  for (long long k = 0; k < count; ++k) {
+    const LibraryEntry& e = pick(rng, p.library);
+    ObjectConfig o = e.shape;
+    const double longest = std::max({e.box[0], e.box[1], e.box[2]});
+    o.scale = uniform(rng, p.size) / longest;
+    o.albedo = uniform(rng, p.albedo);
+    for (int a = 0; a < 3; ++a) o.rotation[a] = uniform(rng, p.rotation[a]);
+    o.position[0] = uniform(rng, p.lateral);
+    o.position[1] = uniform(rng, p.lateral);
+    const double r = bounding_radius(o, e.box);
+    // Every vertex at z > 0: the bounding sphere stays clear of the wall.
+    o.position[2] = std::max(uniform(rng, p.depth), r + kDepthMargin);
+    const auto bounds = path_length_bounds(base, o.position, r);
+    if (bounds[0] < t_lo || bounds[1] >= t_hi) return false;
+    out.push_back(std::move(o));
+  }
+  return true;
+}
+
+}  // namespace
+
+double bounding_radius(const ObjectConfig& o, const std::array<double, 3>& box) {
+  if (o.shape == ShapeKind::Disk || o.shape == ShapeKind::Sphere) return o.scale * o.size[0];
+  // Meshes are centred on their bounding box (scene.h), so its half diagonal bounds them.
+  return 0.5 * o.scale * std::sqrt(box[0] * box[0] + box[1] * box[1] + box[2] * box[2]);
+}
+
+std::array<double, 2> path_length_bounds(const RenderConfig& c, const std::array<double, 3>& p,
+                                         double radius) {
+  // Scan spots fill the rectangle |x| <= Ex/2, |y| <= Ey/2 at z = 0. The distance from a point
+  // q to spots in it is smallest at the clamped point and largest at a corner.
+  const double hx = 0.5 * c.capture.extent[0], hy = 0.5 * c.capture.extent[1];
+  auto dist_range = [&](const std::array<double, 3>& q) {
+    const double cx = std::clamp(q[0], -hx, hx), cy = std::clamp(q[1], -hy, hy);
+    const double lo = std::hypot(q[0] - cx, q[1] - cy, q[2]);
+    const double fx = std::abs(q[0]) + hx, fy = std::abs(q[1]) + hy;
+    return std::array<double, 2>{lo, std::hypot(fx, fy, q[2])};
+  };
+  // Confocal three-bounce path: spot -> x -> same spot, 2 |x - s|, |x - p| <= radius.
+  const auto d = dist_range(p);
+  std::array<double, 2> b{2 * std::max(0.0, d[0] - radius), 2 * (d[1] + radius)};
+  if (c.time.include_device_legs) {
+    const auto l = dist_range(c.capture.laser_position);
+    const auto s = dist_range(c.capture.sensor_position);
+    b[0] += l[0] + s[0];
+    b[1] += l[1] + s[1];
+  }
+  return b;
+}
+
+DatasetConfig parse_dataset_config(const ConfigNode& root, const MeshBoxFn& mesh_box) {
+  root.expect_keys({"seed", "objects", "distractors", "base", "max_attempts"});
+  DatasetConfig d;
+  d.source = root.document().name();
+  // seed (default 0): with the scene index, the only source of randomness.
+  d.seed = std::uint64_t(root.get_int("seed", 0, 0, (1LL << 62)));
+  // max_attempts (default 1000): redraws of one scene before giving up (ranges incompatible
+  // with the time window).
+  d.max_attempts = int(root.get_int("max_attempts", 1000, 1, 1 << 24));
+
+  // objects: library (default: one unit quad), count [1, 1], size [0.2, 0.5] m, albedo
+  // [0.5, 1], depth [0.5, 1] m, lateral [-0.3, 0.3] m, rotation x [-20, 20], y [-180, 180],
+  // z [-180, 180] degrees (see ObjectPrior).
+  ObjectPrior objects;
+  {
+    LibraryEntry quad;
+    quad.shape.shape = ShapeKind::Quad;
+    quad.shape.size = {1, 1};
+    quad.box = {1, 1, 0};
+    objects.library = {quad};
+  }
+  const ConfigNode on = root.child("objects");
+  d.objects = parse_prior(on, objects, mesh_box, 1);
+
+  // distractors: the objects' ranges with count [0, 0], size [0.05, 0.15] m, albedo [0.1, 0.5]
+  // and a library of a unit box and a sphere.
+  ObjectPrior distract = d.objects;
+  distract.count = {0, 0};
+  distract.size = {0.05, 0.15};
+  distract.albedo = {0.1, 0.5};
+  {
+    LibraryEntry box, sphere;
+    box.shape.shape = ShapeKind::Box;
+    box.shape.size = {1, 1, 1};
+    box.box = {1, 1, 1};
+    sphere.shape.shape = ShapeKind::Sphere;
+    sphere.shape.size = {0.5};
+    sphere.shape.tessellation = 3;
+    sphere.box = {1, 1, 1};
+    distract.library = {box, sphere};
+  }
+  d.distractors = parse_prior(root.child("distractors"), distract, mesh_box, 0);
+
+  // base: a render config without `scene` (wall, capture, time, render, output, ground_truth),
+  // parsed and validated exactly as `ellipsis render` does; every scene inherits it.
+  const ConfigNode base = root.child("base");
+  if (base.has("scene")) base.child("scene").fail("the scene is sampled; 'base' takes no scene");
+  d.base = parse_render_config(base);
+  d.time_location = base.child("time").location();
+  return d;
+}
+
+DatasetConfig load_dataset_config(const std::filesystem::path& path,
+                                  const std::vector<std::string>& overrides,
+                                  const MeshBoxFn& mesh_box) {
+  auto doc = ConfigDocument::load_file(path);
+  for (const auto& o : overrides) doc->apply_override(o);
+  return parse_dataset_config(ConfigNode::root(doc), mesh_box);
+}
+
+RenderConfig sample_scene(const DatasetConfig& d, std::uint64_t index,
+                          const std::filesystem::path& output) {
+  Pcg32 rng(d.seed, index);
+  for (int attempt = 0; attempt < d.max_attempts; ++attempt) {
+    RenderConfig c = d.base;
+    c.objects.clear();
+    c.render.seed = rng.next_u32();
+    if (!draw_objects(rng, d.objects, c, c.objects)) continue;
+    if (!draw_objects(rng, d.distractors, c, c.objects)) continue;
+    c.output.path = output;
+    c.source = fmt::format("{} (scene {})", d.source, index);
+    return c;
+  }
+  const double t0 = d.base.time.start;
+  throw ConfigError(
+      d.time_location,
+      fmt::format("scene {}: no draw in {} fits the time window [{}, {}) m; widen "
+                  "time.bins or start, or narrow the depth/lateral/size ranges",
+                  index, d.max_attempts, t0, t0 + d.base.time.bins * d.base.time.bin_width));
+}
+
+std::string sample_scene_yaml(const DatasetConfig& d, std::uint64_t index,
+                              const std::filesystem::path& output) {
+  const RenderConfig c = sample_scene(d, index, output);
+  return fmt::format(
+      "# sampled by `ellipsis dataset sample` from {}\n# seed: {}\n# index: {}\n{}\n",
+      std::filesystem::path(d.source).filename().string(), d.seed, index, to_yaml(c));
+}
+
+}  // namespace ellipsis
