@@ -59,8 +59,13 @@ double compare(const BinStats& got, const std::vector<double>& ref, const std::s
   for (double v : ref) peak = std::max(peak, v);
   for (std::size_t k = 0; k < ref.size(); ++k) {
     // Floors: the reference's own quadrature error (tail bins that only touch a vertex are
-    // resolved by few angle steps) and float32 storage.
-    const double tol = zmax * got.se[k] + 1e-5 * ref[k] + 1e-6 * peak;
+    // resolved by few angle steps), float32 storage, and 5e-4 of the value for a spread the
+    // sample standard error misses: when n p_j is nearly an integer, one stratum straddles the
+    // boundary between two candidates and picks the rarer one in a fraction of a percent of
+    // the renders, so a few dozen seeds can all miss the event and show an se far below the
+    // estimator's (measured: a bin at z = -22 with se 1e-5 of the value whose true spread is
+    // 2.5e-3 per render).
+    const double tol = zmax * got.se[k] + 5e-4 * ref[k] + 1e-6 * peak;
     EXPECT_LE(std::abs(got.mean[k] - ref[k]), tol)
         << what << " bin " << k << ": got " << got.mean[k] << " ref " << ref[k] << " se " << got.se[k];
     e2 += (got.mean[k] - ref[k]) * (got.mean[k] - ref[k]);
@@ -182,6 +187,75 @@ TEST(Ellipsoidal, AgreesWithPathtraceOnTheBunny) {
     ASSERT_GT(n, 10);
     EXPECT_LT(chi2 / n, 3.0) << "point " << point;
   }
+}
+
+// The bunny at low resolution (occlusion everywhere), for the sampling-strategy tests below.
+std::string low_res_bunny(int grid, const std::string& render_keys, int bins = 40) {
+  char time[96];
+  std::snprintf(time, sizeof time, "time: {bins: %d, bin_width: %.17g, start: 0.9}\n", bins, 1.6 / bins);
+  return "scene: {objects: [{shape: mesh, mesh: configs/meshes/bunny.obj, position: [0, 0, 0.7],"
+         " rotation: [0, 180, 0], scale: 0.052}]}\n"
+         "capture: {grid: [" + std::to_string(grid) + ", " + std::to_string(grid) + "], extent: [0.6, 0.6]}\n" +
+         time + "ground_truth: {enabled: false}\n"
+         "render: {method: ellipsoidal, " + render_keys + "}\n";
+}
+
+TEST(Ellipsoidal, AllocationAndVisibilityGuideKeepTheMean) {
+  // Proportional allocation and the visibility guide only move samples: the expectation is the
+  // same as with uniform allocation and no guide. guide_rays = 16 x the triangle count on a
+  // 6 x 6 grid gives anchors at stride 2, so points 1 and 3 of each row use interpolated bits.
+  const long long rays = 16 * 3674;
+  const RenderConfig guided = parse(low_res_bunny(6, "samples: 16, guide_rays: " + std::to_string(rays)),
+                                    ELLIPSIS_SOURCE_DIR);
+  const RenderConfig plain = parse(low_res_bunny(6, "samples: 16, allocation: uniform, guide_rays: 0"),
+                                   ELLIPSIS_SOURCE_DIR);
+  for (int point : {0, 7, 21}) {  // (0, 0) an anchor; (1, 1) and (3, 3) interpolated
+    const BinStats a = replicate(guided, 12, point), b = replicate(plain, 12, point);
+    double chi2 = 0;
+    int n = 0;
+    for (int k = 0; k < 40; ++k) {
+      const double se = std::sqrt(a.se[k] * a.se[k] + b.se[k] * b.se[k]);
+      if (!(se > 0)) {
+        EXPECT_EQ(a.mean[k], b.mean[k]) << k;
+        continue;
+      }
+      const double z = (a.mean[k] - b.mean[k]) / se;
+      EXPECT_LT(std::abs(z), 5.0) << "point " << point << " bin " << k;
+      chi2 += z * z;
+      ++n;
+    }
+    ASSERT_GT(n, 10);
+    EXPECT_LT(chi2 / n, 3.0) << "point " << point;
+  }
+}
+
+TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
+  // Seed-pair relative L2 error of the whole capture, with and without each strategy, at equal
+  // samples, 16 x 16 scan, 5 mm bins. Measured: plain 6.3 %, guide 5.3 %, proportional 4.6 %,
+  // both 2.6 % (README has the full-size numbers).
+  auto error = [](const RenderConfig& base) {
+    RenderConfig c = base;
+    c.render.seed = 1;
+    const auto a = render(c, {}).capture.H;
+    c.render.seed = 2;
+    const auto b = render(c, {}).capture.H;
+    double d2 = 0, m2 = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      d2 += double(a[i] - b[i]) * (a[i] - b[i]);
+      m2 += 0.25 * double(a[i] + b[i]) * (a[i] + b[i]);
+    }
+    return std::sqrt(d2 / 2 / m2);
+  };
+  auto config = [](const std::string& keys) { return parse(low_res_bunny(16, "samples: 8" + keys, 320), ELLIPSIS_SOURCE_DIR); };
+  const double plain = error(config(", allocation: uniform, guide_rays: 0"));
+  const double guide = error(config(", allocation: uniform"));
+  const double prop = error(config(", guide_rays: 0"));
+  const double both = error(config(""));
+  std::printf("seed-pair error: plain %.4f, guide %.4f, proportional %.4f, both %.4f\n", plain, guide, prop, both);
+  EXPECT_LT(guide, 0.92 * plain);
+  EXPECT_LT(prop, 0.8 * plain);
+  EXPECT_LT(both, 0.9 * prop);
+  EXPECT_LT(both, 0.6 * plain);
 }
 
 TEST(EllipsoidalHardCases, PatchPlaneThroughTheScanPointsNormalLine) {

@@ -132,7 +132,8 @@ RenderConfig parse_render_config(const ConfigNode& root) {
   c.time.include_device_legs = time.get_bool("include_device_legs", false);
 
   const ConfigNode render = root.child("render");
-  render.expect_keys({"method", "samples", "time_budget", "seed", "visibility", "visibility_shortcuts"});
+  render.expect_keys({"method", "samples", "time_budget", "seed", "visibility", "visibility_shortcuts",
+                      "allocation", "guide_rays"});
   c.render.method = render.get_choice("method", "ellipsoidal", {"ellipsoidal", "pathtrace"}) ==
                             "pathtrace"
                         ? RenderMethod::Pathtrace
@@ -143,6 +144,12 @@ RenderConfig parse_render_config(const ConfigNode& root) {
   c.render.visibility = render.get_bool("visibility", true);
   // visibility_shortcuts (default true): exact shortcuts for occlusion, see ellipsoidal.cpp.
   c.render.visibility_shortcuts = render.get_bool("visibility_shortcuts", true);
+  // allocation (default proportional): how the ellipsoidal samples of a scan point are spread
+  // over its bins; `samples` is then the mean per bin (see RenderSettings).
+  c.render.proportional_allocation =
+      render.get_choice("allocation", "proportional", {"proportional", "uniform"}) == "proportional";
+  // guide_rays (default 1.5e6, 0 = off): budget of the visibility guide (RenderSettings).
+  c.render.guide_rays = render.get_int("guide_rays", 1500000, 0, 1LL << 40);
 
   const ConfigNode output = root.child("output");
   output.expect_keys({"path", "previews"});
@@ -246,6 +253,9 @@ std::string to_yaml(const RenderConfig& c) {
   e << YAML::Key << "seed" << YAML::Value << c.render.seed;
   e << YAML::Key << "visibility" << YAML::Value << c.render.visibility;
   e << YAML::Key << "visibility_shortcuts" << YAML::Value << c.render.visibility_shortcuts;
+  e << YAML::Key << "allocation" << YAML::Value
+    << (c.render.proportional_allocation ? "proportional" : "uniform");
+  e << YAML::Key << "guide_rays" << YAML::Value << c.render.guide_rays;
   e << YAML::EndMap;
   e << YAML::Key << "output" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "path" << YAML::Value << c.output.path.string();

@@ -52,7 +52,14 @@ PathLengthRange PathLengthQuery::triangle_range(uint32_t id) const {
 }
 
 void PathLengthQuery::query(double tau0, double tau1, std::vector<uint32_t>* out) {
-  out->clear();
+  query(tau0, tau1, out, &m_ranges_out);
+  std::sort(out->begin(), out->end());
+}
+
+void PathLengthQuery::query(double tau0, double tau1, std::vector<uint32_t>* ids,
+                            std::vector<PathLengthRange>* ranges) {
+  ids->clear();
+  ranges->clear();
   const auto& nodes = m_bvh->nodes();
   if (nodes.empty() || m_epoch == 0) return;
   const double lo = tau0 - m_margin, hi = tau1 + m_margin;
@@ -69,10 +76,12 @@ void PathLengthQuery::query(double tau0, double tau1, std::vector<uint32_t>* out
       continue;
     }
     for (uint32_t s = node.offset; s < node.offset + node.count; ++s) {
-      if (slot_range(s).meets(lo, hi)) out->push_back(m_bvh->order()[s]);
+      const PathLengthRange r = slot_range(s);
+      if (!r.meets(lo, hi)) continue;
+      ids->push_back(m_bvh->order()[s]);
+      ranges->push_back(r);
     }
   }
-  std::sort(out->begin(), out->end());
 }
 
 void brute_force_path_length_query(std::span<const Triangle> triangles, const Vec3& f1,

@@ -3,19 +3,30 @@
 // vertex x of every 3-bounce path s -> x -> s of length tau lies on the sphere |x - s| = tau/2
 // (the spheroid with f1 = f2 = s). The bin integral of CONVENTIONS.md,
 //     I_k = int_{tau0}^{tau1} sum_j int_{arcs_j(tau)} f(x) M_j(phi) dphi dtau,
-// (M = dA / (dtau dphi), geometry/ellipse_section.h) is estimated with N stratified samples:
+// (M = dA / (dtau dphi), geometry/ellipse_section.h) is estimated with n_k stratified samples:
 //   1. candidates j: the triangles whose exact path-length range meets the bin. One culling-BVH
-//      query per scan point covers the window of reachable bins; each triangle it returns is
-//      bucketed into the bins its exact (sphere) range spans, so every bin's candidate list is
-//      ready before its samples are drawn;
-//   2. pick (j, tau) jointly from one stratified number: j with probability p_j (the triangle's
-//      area inside the bin's shell by the "tent" model below, times the integrand at its
-//      centroid, mixed with the tau-overlap length so p_j > 0 wherever the contribution can be),
-//      then tau in the part of the bin inside j's range from the tent density mixed 75/25 with
-//      a uniform one;
-//   3. section of j at tau, a point on its arcs (uniform in angle), one visibility ray;
+//      query per scan point covers the window of reachable bins; each triangle it returns
+//      becomes a candidate of the bins its exact range spans;
+//   2. pick (j, tau) jointly from one stratified number: j with probability p_j proportional to
+//      w_j = (the triangle's area inside the bin's shell by the "tent" model below, floored by
+//      the tau-overlap length) x (the integrand at its centroid, with floors) x (the visibility
+//      guide), so p_j > 0 wherever the contribution can be; then tau in the part of the bin
+//      inside j's range, from the tent density mixed with a uniform one (the uniform share
+//      grows with how far the tent is from exact);
+//   3. section of j at tau, a point on its arcs (uniform in angle: for the sphere M = tau/4 is
+//      constant along the arcs, so this is area-uniform), one visibility ray;
 //   4. add f(x) V(x) M / (pdf_angle p_j pdf_tau).
 // Each estimate is unbiased for I_k; nothing is spent on bins outside the scene's range.
+//
+// Two strategies move samples without changing the expectation:
+//   - allocation (render.allocation: proportional, the default): a scan point's
+//     samples x (its bins with signal) are split over those bins in proportion to their proxy
+//     totals sum_j w_j, at least one each (the error of a capture is dominated by its bright
+//     bins; a 2-4x lower MSE on the bunny at equal time);
+//   - the visibility guide (render.guide_rays): rays from a coarse lattice of scan points to
+//     every triangle's centroid; w_j is scaled by the bilinear interpolation of those bits,
+//     floored at 5 %, so hidden triangles are rarely picked (each sample's visibility is still
+//     its own ray).
 //
 // Visibility shortcuts (exact, render.visibility still true): if all triangles lie in one
 // plane, no segment s -> x can be blocked (it meets the plane only at x); if the scene is a
@@ -36,6 +47,7 @@
 #include "ellipsis/geometry/closest_point.h"
 #include "ellipsis/geometry/ellipse_section.h"
 #include "ellipsis/render/estimator.h"
+#include "ellipsis/render/visibility_guide.h"
 #include "ellipsis/scene/embree_scene.h"
 #include "ellipsis/scene/scene.h"
 
@@ -53,19 +65,24 @@ enum class VisibilityMode { None, Rays, Coplanar, ConvexFacing };
 // estimator unbiased whatever the triangle.
 struct Tent {
   double g0 = 0, g1 = 0, g2 = 0;
+  double r0 = 0, r1 = 0;  // 1 / ((g2 - g0)(g1 - g0)) and 1 / ((g2 - g0)(g2 - g1)), or 0
+  Tent() = default;
+  Tent(double a, double b, double c) : g0(a), g1(b), g2(c) {
+    const double w = g2 - g0;
+    r0 = g1 > g0 ? 1.0 / (w * (g1 - g0)) : 0.0;
+    r1 = g2 > g1 ? 1.0 / (w * (g2 - g1)) : 0.0;
+  }
   double width() const { return g2 - g0; }
   double cdf(double t) const {
     if (t <= g0) return 0.0;
     if (t >= g2) return 1.0;
-    const double w = g2 - g0;
-    if (t < g1) return (t - g0) * (t - g0) / (w * (g1 - g0));
-    return 1.0 - (g2 - t) * (g2 - t) / (w * (g2 - g1));
+    if (t < g1) return (t - g0) * (t - g0) * r0;
+    return 1.0 - (g2 - t) * (g2 - t) * r1;
   }
   double pdf(double t) const {
     if (t < g0 || t > g2) return 0.0;
-    const double w = g2 - g0;
-    if (t < g1) return 2.0 * (t - g0) / (w * (g1 - g0));
-    return g2 > g1 ? 2.0 * (g2 - t) / (w * (g2 - g1)) : 0.0;
+    if (t < g1) return 2.0 * (t - g0) * r0;
+    return 2.0 * (g2 - t) * r1;
   }
   double inverse(double u) const {
     const double w = g2 - g0;
@@ -75,27 +92,35 @@ struct Tent {
 };
 
 struct Candidate {
-  std::uint32_t index;  // into Scratch::ids
-  double lo, len;      // part of the bin inside the triangle's path-length range
-  double w;            // contribution proxy
-  double p;            // probability of picking it
-  double cdf;          // cumulative probability up to and including it
+  std::uint32_t index;        // into Scratch::ids
+  double lo, len;             // part of the bin inside the triangle's path-length range
+  double w;                   // contribution proxy (then: probability of picking it)
+  double cdf;                 // cumulative probability up to and including it
   double tent_lo, tent_mass;  // tent CDF at lo, and its mass over [lo, lo + len]
   double beta;                // weight of the uniform component of the tau density
+  double p = 0.0;
+};
+
+// What a scan point knows of one triangle the query returned.
+struct TriangleState {
+  Tent tent;
+  double base_weight = 0;  // area x integrand proxy x anchor visibility
+  double beta = 1;         // uniform share of its tau density
+  int k_first = 0, k_last = -1;  // the bins its exact range spans
+  bool use_tent = false;
 };
 
 // Per-thread state, reused across scan points so the hot path does not allocate.
 struct Scratch {
   explicit Scratch(const PathLengthBvh& bvh) : query(bvh) {}
   PathLengthQuery query;
-  std::vector<std::uint32_t> ids;            // triangles that can reach the bin window
-  std::vector<PathLengthRange> ranges;       // their exact ranges, parallel to ids
-  std::vector<Tent> tents;                   // their tents, parallel to ids
-  std::vector<double> base_weight;           // area x integrand proxy, parallel to ids
-  std::vector<std::uint8_t> use_tent;        // whether the tent models the triangle
-  std::vector<std::uint32_t> bin_start;      // CSR buckets: bin -> slice of `members`
-  std::vector<std::uint32_t> members;        // indices into ids
-  std::vector<Candidate> cands;
+  std::vector<std::uint32_t> ids;       // triangles that can reach the bin window
+  std::vector<PathLengthRange> ranges;  // their exact ranges, parallel to ids
+  std::vector<TriangleState> tri;       // parallel to ids
+  std::vector<Candidate> cands;         // every bin's candidates, CSR by bin_cands
+  std::vector<std::uint32_t> bin_cands, fill;
+  std::vector<double> bin_weight;  // proxy total of each bin
+  std::vector<std::uint32_t> arc_strata;
 };
 
 class EllipsoidalEstimator final : public Estimator {
@@ -118,10 +143,17 @@ class EllipsoidalEstimator final : public Estimator {
       m_centroid.push_back(t.centroid());
       m_area.push_back(t.area());
       m_diameter.push_back(t.diameter());
+      m_edge_length2.push_back({(t.p1 - t.p0).squaredNorm(), (t.p2 - t.p1).squaredNorm(),
+                                (t.p0 - t.p2).squaredNorm()});
     }
     const double k = g.wall_albedo / std::numbers::pi;
     m_k = k * k / std::numbers::pi;
     m_visibility = choose_visibility(config);
+    m_proportional = config.render.proportional_allocation;
+    // The guide is built from rays in every visibility mode, so the shortcuts of
+    // choose_visibility() change no random decision (tests compare them sample for sample).
+    if (m_visibility != VisibilityMode::None && config.render.guide_rays > 0)
+      m_guide = VisibilityGuide(rays, g, m_centroid, double(config.render.guide_rays));
   }
 
   const char* name() const override { return "ellipsoidal"; }
@@ -142,56 +174,115 @@ class EllipsoidalEstimator final : public Estimator {
     const int k1 = std::min(m_geometry.bins - 1, int(std::floor((reach.max - t0) / dt)));
     if (k0 > k1) return;
 
-    // One BVH query for the whole window of reachable bins, then the candidates of every bin by
-    // bucketing each triangle's exact range (a triangle spans a few consecutive bins).
+    // One BVH query for the whole window of reachable bins; each triangle it returns spans a few
+    // consecutive bins (by its exact range) and becomes a candidate of each of them.
     sc.query.set_foci(s, s);
-    sc.query.query(std::max(0.0, t0 + k0 * dt), t0 + (k1 + 1) * dt, &sc.ids);
+    sc.query.query(std::max(0.0, t0 + k0 * dt), t0 + (k1 + 1) * dt, &sc.ids, &sc.ranges);
     const int nb = k1 - k0 + 1;
-    sc.bin_start.assign(nb + 1, 0);
-    sc.ranges.resize(sc.ids.size());
-    sc.tents.resize(sc.ids.size());
-    sc.base_weight.resize(sc.ids.size());
-    sc.use_tent.resize(sc.ids.size());
-    auto bin_span = [&](const PathLengthRange& r, int* a, int* b) {
-      *a = std::max(k0, int(std::floor((r.min - t0) / dt)));
-      *b = std::min(k1, int(std::floor((r.max - t0) / dt)));
-    };
-    for (std::size_t i = 0; i < sc.ids.size(); ++i) {
-      const Triangle& tri = m_bvh.triangle(sc.ids[i]);
-      sc.ranges[i] = sphere_path_length_range(s, tri);
-      std::array<double, 3> g{2 * (tri.p0 - s).norm(), 2 * (tri.p1 - s).norm(), 2 * (tri.p2 - s).norm()};
-      std::sort(g.begin(), g.end());
-      sc.tents[i] = {g[0], g[1], g[2]};
+    const std::size_t nt = sc.ids.size();
+    sc.tri.resize(nt);
+    sc.bin_cands.assign(nb + 1, 0);
+    const double inv_dt = 1.0 / dt;
+    for (std::size_t i = 0; i < nt; ++i) {
       const std::uint32_t id = sc.ids[i];
+      const Triangle& tri = m_bvh.triangle(id);
       const PathLengthRange& r = sc.ranges[i];
-      const Tent& tent = sc.tents[i];
+      TriangleState& ts = sc.tri[i];
+      ts.k_first = std::max(k0, int(std::floor((r.min - t0) * inv_dt)));
+      ts.k_last = std::min(k1, int(std::floor((r.max - t0) * inv_dt)));
+      if (ts.k_first > ts.k_last) continue;
+      const double d0 = 2 * (tri.p0 - s).norm(), d1 = 2 * (tri.p1 - s).norm(),
+                   d2 = 2 * (tri.p2 - s).norm();
+      std::array<double, 3> g{d0, d1, d2};
+      std::sort(g.begin(), g.end());
+      ts.tent = Tent(g[0], g[1], g[2]);
+      const Tent& tent = ts.tent;
       // The tent fits when 2|x - s| is nearly linear over the triangle: the triangle is small
       // against its distance (the model's error is second order in that ratio) and its nearest
       // point is (near) a vertex. Other triangles keep the uniform density.
-      sc.use_tent[i] = tent.width() > 1e-9 * tent.g2 && tent.g0 - r.min <= 0.1 * tent.width() &&
-                       m_diameter[id] < 0.05 * r.min;
-      sc.base_weight[i] = m_area[id] * proxy(id, s, nw);
-      int a, b;
-      bin_span(sc.ranges[i], &a, &b);
-      for (int k = a; k <= b; ++k) ++sc.bin_start[k - k0 + 1];
+      ts.use_tent = tent.width() > 1e-9 * tent.g2 && tent.g0 - r.min <= 0.1 * tent.width() &&
+                    m_diameter[id] < 0.05 * r.min;
+      ts.beta = 1.0;
+      if (ts.use_tent) {
+        // How far 2|x - s| is from linear: its deficit at the edge midpoints (a convex function
+        // lies below its chords), relative to the tent's width. The uniform share of the tau
+        // density grows with it, from 2 % for a near-exact tent to 1 for a poor one (4 x the
+        // relative deficit, tuned on the bunny; any value keeps the estimate unbiased). With
+        // r_a, r_b the distances of an edge's ends and L its length, the parallelogram law gives
+        // ((r_a + r_b)/2)^2 - r_m^2 = (L^2 - (r_a - r_b)^2) / 4, so the deficit of 2 r is
+        // (L^2 - (r_a - r_b)^2) / (r_a + r_b + 2 r_m) ~ (L^2 - (r_a - r_b)^2) / (2 (r_a + r_b)),
+        // i.e. (L^2 - ((g_a - g_b)/2)^2) / (g_a + g_b).
+        const auto& L2 = m_edge_length2[id];
+        auto deficit = [](double l2, double ga, double gb) {  // g = 2r
+          const double dr = 0.5 * (ga - gb);
+          return std::max(0.0, l2 - dr * dr) / (ga + gb);
+        };
+        const double e01 = deficit(L2[0], d0, d1), e12 = deficit(L2[1], d1, d2),
+                     e20 = deficit(L2[2], d2, d0);
+        ts.beta = std::clamp(4.0 * std::max({e01, e12, e20}) / tent.width(), 0.02, 1.0);
+      }
+      ts.base_weight = m_area[id] * proxy(id, s, nw) * m_guide.weight(point, id);
+      for (int k = ts.k_first; k <= ts.k_last; ++k) ++sc.bin_cands[k - k0 + 1];
     }
-    for (int k = 0; k < nb; ++k) sc.bin_start[k + 1] += sc.bin_start[k];
-    sc.members.resize(sc.bin_start[nb]);
-    for (std::size_t i = 0; i < sc.ids.size(); ++i) {
-      int a, b;
-      bin_span(sc.ranges[i], &a, &b);
-      for (int k = a; k <= b; ++k) sc.members[sc.bin_start[k - k0]++] = std::uint32_t(i);
-    }
-    for (int k = nb; k > 0; --k) sc.bin_start[k] = sc.bin_start[k - 1];  // undo the fill shift
-    sc.bin_start[0] = 0;
+    for (int k = 0; k < nb; ++k) sc.bin_cands[k + 1] += sc.bin_cands[k];
 
+    // Candidates of every bin (CSR: bin k's are sc.cands[bin_cands[k - k0], bin_cands[k - k0 + 1])),
+    // in query order, with their proxies: the triangle's proxy times its area share in the bin.
+    sc.cands.resize(sc.bin_cands[nb]);
+    sc.fill.assign(sc.bin_cands.begin(), sc.bin_cands.end() - 1);
+    sc.bin_weight.assign(nb, 0.0);
+    for (std::size_t i = 0; i < nt; ++i) {
+      const TriangleState& ts = sc.tri[i];
+      if (ts.k_first > ts.k_last) continue;
+      const PathLengthRange& r = sc.ranges[i];
+      const double inv_span = 1.0 / std::max(r.max - r.min, 1e-300);
+      double cdf_lo = -1.0;  // tent CDF at the current bin's lower end, carried across bins
+      for (int k = ts.k_first; k <= ts.k_last; ++k) {
+        const double tau0 = std::max(0.0, t0 + k * dt), tau1 = t0 + (k + 1) * dt;
+        const double lo = std::max(tau0, r.min), hi = std::min(tau1, r.max);
+        const double len = std::max(0.0, hi - lo);  // 0: touches the bin in one tau, no measure
+        double t_lo = 0.0, mass = 0.0, share = len * inv_span;
+        if (ts.use_tent) {
+          t_lo = cdf_lo >= 0.0 ? cdf_lo : ts.tent.cdf(lo);
+          const double t_hi = ts.tent.cdf(hi);
+          cdf_lo = t_hi;
+          mass = t_hi - t_lo;
+          share = mass + 0.05 * share;  // the tent's area share, floored by the overlap length
+        }
+        const double w = len > 0.0 ? ts.base_weight * share : 0.0;
+        sc.cands[sc.fill[k - k0]++] = {std::uint32_t(i), lo, len, w, 0.0, t_lo, mass,
+                                       mass > 0.0 ? ts.beta : 1.0};
+        sc.bin_weight[k - k0] += w;
+      }
+    }
+
+    // Pick probabilities, then the samples: `samples` per bin on average, allocated in
+    // proportion to each bin's proxy total when render.allocation is proportional (every bin
+    // with signal keeps at least one sample, so each stays unbiased).
+    int active = 0;
+    double wtotal = 0.0;
+    for (int k = 0; k < nb; ++k) {
+      if (!(sc.bin_weight[k] > 0.0)) continue;  // no candidate, or none with albedo > 0
+      ++active;
+      wtotal += sc.bin_weight[k];
+      normalise(sc, sc.bin_cands[k], sc.bin_cands[k + 1], sc.bin_weight[k]);
+    }
+    if (active == 0) return;
+    const bool proportional = m_proportional && wtotal > 0.0 && samples > 1;
+    const double spare = double(samples - 1) * double(active);  // beyond one per active bin
+    double carry = 0.0;
     for (int k = k0; k <= k1; ++k) {
-      const double tau0 = std::max(0.0, t0 + k * dt), tau1 = t0 + (k + 1) * dt;
-      if (tau1 <= tau0) continue;
-      const std::uint32_t m0 = sc.bin_start[k - k0], m1 = sc.bin_start[k - k0 + 1];
-      if (m0 == m1) continue;
-      if (!build_candidates(sc, m0, m1, tau0, tau1)) continue;
-      row[k] += sample_bin(sc, foci, s, nw, samples, rng);
+      if (!(sc.bin_weight[k - k0] > 0.0)) continue;
+      const std::uint32_t c0 = sc.bin_cands[k - k0], c1 = sc.bin_cands[k - k0 + 1];
+      long long n = samples;
+      if (proportional) {
+        // Systematic rounding of the proportional share: deterministic, totals preserved.
+        const double want = spare * sc.bin_weight[k - k0] / wtotal + carry;
+        const long long extra = (long long)std::floor(want + 0.5);
+        carry = want - double(extra);
+        n = 1 + extra;
+      }
+      row[k] += double(samples) / double(n) * sample_bin(sc, c0, c1, foci, s, nw, n, rng);
     }
   }
 
@@ -223,42 +314,22 @@ class EllipsoidalEstimator final : public Estimator {
     return m_scene.albedo[id] * cs * cs * (cx * cx + 1e-4) / (d2 * d2);
   }
 
-  bool build_candidates(Scratch& sc, std::uint32_t m0, std::uint32_t m1, double tau0,
-                        double tau1) const {
-    sc.cands.clear();
-    double wsum = 0.0, lsum = 0.0;
-    for (std::uint32_t m = m0; m < m1; ++m) {
-      const std::uint32_t i = sc.members[m];
-      const PathLengthRange& r = sc.ranges[i];
-      const double lo = std::max(tau0, r.min), hi = std::min(tau1, r.max);
-      const double len = hi - lo;
-      if (!(len > 0.0)) continue;  // touches the bin in a single tau: no measure
-      const double span = std::max(r.max - r.min, 1e-300);
-      const Tent& tent = sc.tents[i];
-      const bool use_tent = sc.use_tent[i];
-      const double t_lo = use_tent ? tent.cdf(lo) : 0.0;
-      const double mass = use_tent ? tent.cdf(hi) - t_lo : 0.0;
-      // Area of the triangle inside the bin's shell, by the tent (plus a floor by overlap length).
-      const double share = use_tent ? mass + 0.05 * len / span : len / span;
-      const double w = sc.base_weight[i] * share;
-      sc.cands.push_back({i, lo, len, w, 0.0, 0.0, t_lo, mass, mass > 0.0 ? 0.25 : 1.0});
-      wsum += w;
-      lsum += len;
-    }
-    if (sc.cands.empty()) return false;
-    // Defensive mixture (Hesterberg 1995): 90 % by the contribution proxy, 10 % by overlap length.
+  // Pick probabilities p_j = w_j / wsum and their running sums over one bin's candidates. Every
+  // candidate that can contribute has w_j > 0 (floors in proxy() and in the area share), so no
+  // defensive mixture is needed; candidates with w_j = 0 (albedo 0, or a single-tau touch) are
+  // never picked: the last one with p_j > 0 closes the CDF at exactly 1.
+  static void normalise(Scratch& sc, std::uint32_t c0, std::uint32_t c1, double wsum) {
+    const double inv = 1.0 / wsum;
     double cdf = 0.0;
-    for (Candidate& c : sc.cands) {
-      c.p = (wsum > 0 ? 0.9 * c.w / wsum : 0.0) + (wsum > 0 ? 0.1 : 1.0) * c.len / lsum;
+    std::uint32_t last = c0;
+    for (std::uint32_t j = c0; j < c1; ++j) {
+      Candidate& c = sc.cands[j];
+      c.p = c.w * inv;
       cdf += c.p;
       c.cdf = cdf;
+      if (c.p > 0.0) last = j;
     }
-    for (Candidate& c : sc.cands) {
-      c.cdf /= cdf;
-      c.p /= cdf;
-    }
-    sc.cands.back().cdf = 1.0;
-    return true;
+    for (std::uint32_t j = last; j < c1; ++j) sc.cands[j].cdf = 1.0;
   }
 
   bool visible(std::uint32_t id, const Vec3& s, const Vec3& x) const {
@@ -271,19 +342,27 @@ class EllipsoidalEstimator final : public Estimator {
     return true;
   }
 
-  double sample_bin(Scratch& sc, const Foci& foci, const Vec3& s, const Vec3& nw, long long n,
-                    Pcg32& rng) const {
+  double sample_bin(Scratch& sc, std::uint32_t c0, std::uint32_t c1, const Foci& foci,
+                    const Vec3& s, const Vec3& nw, long long n, Pcg32& rng) const {
+    // Latin-hypercube pairing: the arc numbers are stratified too, in a random order.
+    sc.arc_strata.resize(std::size_t(n));
+    for (long long i = 0; i < n; ++i) sc.arc_strata[i] = std::uint32_t(i);
+    for (long long i = n - 1; i > 0; --i)
+      std::swap(sc.arc_strata[i], sc.arc_strata[rng.next_u32() % std::uint32_t(i + 1)]);
     double sum = 0.0;
-    std::size_t j = 0;
+    std::uint32_t j = c0;
     for (long long i = 0; i < n; ++i) {
       // One stratified number picks the candidate (inverse CDF) and tau inside its overlap.
       const double u = (double(i) + rng.next_double()) / double(n);
-      const double u_arc = rng.next_double();
-      while (j + 1 < sc.cands.size() && u >= sc.cands[j].cdf) ++j;  // u increases with i
+      const double u_arc = (double(sc.arc_strata[i]) + rng.next_double()) / double(n);
+      // u increases with i: search forward from the last pick.
+      j = std::uint32_t(std::upper_bound(sc.cands.begin() + j, sc.cands.begin() + (c1 - 1), u,
+                                         [](double x, const Candidate& c) { return x < c.cdf; }) -
+                        sc.cands.begin());
       const Candidate& c = sc.cands[j];
       const std::uint32_t id = sc.ids[c.index];
-      const Tent& tent = sc.tents[c.index];
-      const double c_lo = j > 0 ? sc.cands[j - 1].cdf : 0.0;
+      const Tent& tent = sc.tri[c.index].tent;
+      const double c_lo = j > c0 ? sc.cands[j - 1].cdf : 0.0;
       const double v = std::clamp((u - c_lo) / c.p, 0.0, 1.0);
       // tau from the mixture beta * uniform + (1 - beta) * tent, restricted to the overlap.
       double tau;
@@ -321,7 +400,10 @@ class EllipsoidalEstimator final : public Estimator {
   mutable tbb::enumerable_thread_specific<Scratch> m_scratch;
   std::vector<Vec3> m_normal, m_centroid;
   std::vector<double> m_area, m_diameter;
+  std::vector<std::array<double, 3>> m_edge_length2;  // |p1-p0|^2, |p2-p1|^2, |p0-p2|^2
   double m_k = 0.0;
+  bool m_proportional = true;
+  VisibilityGuide m_guide;
   VisibilityMode m_visibility = VisibilityMode::Rays;
 };
 

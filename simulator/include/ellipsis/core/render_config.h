@@ -60,6 +60,14 @@ struct RenderSettings {
   // Skip occlusion rays where they provably cannot be blocked (ellipsoidal.cpp): one planar
   // scene, or a single convex object. false forces a ray per connection (for checks).
   bool visibility_shortcuts = true;
+  // Ellipsoidal only. Proportional: a scan point's samples x (bins it can reach) are spread
+  // over its bins in proportion to each bin's estimated signal (at least one each), so
+  // `samples` is the mean per bin; uniform: exactly `samples` in every reachable bin.
+  bool proportional_allocation = true;
+  // Ellipsoidal only, with visibility: at most this many rays from a coarse lattice of scan
+  // points to the triangles' centroids, which steer the triangle choice away from hidden
+  // triangles (an importance heuristic; the estimate stays unbiased). 0 turns it off.
+  long long guide_rays = 1500000;
 };
 
 struct OutputConfig {

@@ -34,6 +34,10 @@ class PathLengthQuery {
   // Replaces *out with the original ids (ascending) of the triangles whose exact range meets
   // [tau0 - margin, tau1 + margin].
   void query(double tau0, double tau1, std::vector<uint32_t>* out);
+  // The same set, in BVH leaf order instead (deterministic, and spatially coherent, which is
+  // what a stratified pick over the list wants), with each triangle's exact range beside it.
+  void query(double tau0, double tau1, std::vector<uint32_t>* ids,
+             std::vector<PathLengthRange>* ranges);
   // Exact range of triangle `id` (original id) for the current foci.
   PathLengthRange triangle_range(uint32_t id) const;
 
@@ -51,6 +55,7 @@ class PathLengthQuery {
   std::vector<PathLengthRange> m_slot_range;
   std::vector<uint32_t> m_slot_epoch;
   std::vector<uint32_t> m_stack;
+  std::vector<PathLengthRange> m_ranges_out;  // scratch for the sorted query
 };
 
 // The brute-force twin: the same predicate evaluated on every triangle.

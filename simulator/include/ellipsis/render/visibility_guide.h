@@ -1,0 +1,59 @@
+// The visibility guide of the ellipsoidal estimator (ellipsoidal.cpp). Its triangle choice is
+// proportional to a proxy that is blind to occlusion, so on a self-occluding mesh a large share
+// of the samples would go to triangles the scan point cannot see (on the bunny about half the
+// candidate area). The guide traces, from a coarse lattice of "anchor" scan points, one ray to
+// every triangle's centroid, and gives, for any scan point and triangle, the bilinear
+// interpolation of those bits among the four anchors around the point, floored at kFloor.
+//
+// It is an importance heuristic only: the estimator multiplies its pick weights by it, the pick
+// probability stays > 0 for every triangle (the floor), and each sample's own visibility is
+// still decided by its own ray, so the estimate stays unbiased however wrong the guide is.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "ellipsis/geometry/triangle.h"
+#include "ellipsis/render/capture_geometry.h"
+
+namespace ellipsis {
+
+class EmbreeScene;
+
+class VisibilityGuide {
+ public:
+  static constexpr double kFloor = 0.05;
+
+  // No guide: weight() is 1 everywhere.
+  VisibilityGuide() = default;
+  // Anchors every `stride`-th scan point along each grid axis (and the last), with the
+  // smallest stride whose rays (anchors x centroids) fit in max_rays; no guide (weight 1) when
+  // even one anchor per grid corner would exceed 4 x max_rays, or the grid has < 4 points.
+  // max_rays is capped at 5e7 (one byte per ray).
+  VisibilityGuide(const EmbreeScene& rays, const CaptureGeometry& geometry,
+                  const std::vector<Vec3>& centroids, double max_rays);
+
+  bool empty() const { return m_bits.empty(); }
+  int stride() const { return m_stride; }
+  // In [kFloor, 1]: the interpolated visibility of triangle `triangle` from scan point `point`.
+  double weight(std::size_t point, std::uint32_t triangle) const {
+    if (m_bits.empty()) return 1.0;
+    const Cell& c = m_cells[point];
+    double v = 0.0;
+    for (int q = 0; q < 4; ++q) v += c.w[q] * m_bits[std::size_t(c.anchor[q]) * m_triangles + triangle];
+    return v > kFloor ? v : kFloor;
+  }
+
+ private:
+  struct Cell {  // a scan point's four anchors and bilinear weights
+    std::array<std::uint32_t, 4> anchor;
+    std::array<double, 4> w;
+  };
+  std::size_t m_triangles = 0;
+  int m_stride = 0;
+  std::vector<std::uint8_t> m_bits;  // anchor-major, one byte per (anchor, triangle)
+  std::vector<Cell> m_cells;         // per scan point
+};
+
+}  // namespace ellipsis

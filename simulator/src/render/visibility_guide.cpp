@@ -1,0 +1,77 @@
+// The visibility guide (visibility_guide.h): anchor lattice, one ray per (anchor, centroid),
+// bilinear cells.
+#include "ellipsis/render/visibility_guide.h"
+
+#include <algorithm>
+
+#include "ellipsis/core/parallel.h"
+#include "ellipsis/scene/embree_scene.h"
+
+namespace ellipsis {
+
+namespace {
+
+// Anchor positions along an axis of `len` points: 0, stride, 2 stride, ..., and len - 1.
+std::vector<int> anchor_axis(int len, int stride) {
+  std::vector<int> a;
+  for (int i = 0; i < len - 1; i += stride) a.push_back(i);
+  a.push_back(len - 1);
+  return a;
+}
+
+// The anchor interval [a[k], a[k+1]] holding index i, and i's weight towards a[k+1].
+void locate(const std::vector<int>& a, int i, int* k, double* w1) {
+  if (a.size() < 2) {
+    *k = 0;
+    *w1 = 0.0;
+    return;
+  }
+  const int j = int(std::upper_bound(a.begin(), a.end(), i) - a.begin()) - 1;
+  *k = std::clamp(j, 0, int(a.size()) - 2);
+  *w1 = std::clamp(double(i - a[*k]) / double(a[*k + 1] - a[*k]), 0.0, 1.0);
+}
+
+}  // namespace
+
+VisibilityGuide::VisibilityGuide(const EmbreeScene& rays, const CaptureGeometry& geometry,
+                                 const std::vector<Vec3>& centroids, double max_rays) {
+  const std::size_t n = centroids.size();
+  const int nx = geometry.nx, ny = geometry.ny;
+  if (n == 0 || nx * ny < 4 || !(max_rays > 0)) return;
+  max_rays = std::min(max_rays, 5e7);
+  auto anchors = [&](int stride) {
+    return double(anchor_axis(nx, stride).size()) * double(anchor_axis(ny, stride).size());
+  };
+  int stride = 1;
+  while (stride < std::max(nx, ny) && anchors(stride) * double(n) > max_rays) ++stride;
+  if (anchors(stride) * double(n) > 4 * max_rays) return;  // too many triangles for any lattice
+  const std::vector<int> ax = anchor_axis(nx, stride), ay = anchor_axis(ny, stride);
+  const std::size_t na = ax.size() * ay.size();
+  m_triangles = n;
+  m_stride = stride;
+  m_bits.assign(na * n, 0);
+  parallel_for(na, [&](std::size_t a) {
+    const Vec3& s = geometry.points[std::size_t(ax[a / ay.size()]) * ny + ay[a % ay.size()]];
+    for (std::size_t f = 0; f < n; ++f) m_bits[a * n + f] = rays.visible(s, centroids[f]) ? 1 : 0;
+  });
+  // Scan point (ix, iy) is geometry.points[ix * ny + iy].
+  m_cells.resize(geometry.points.size());
+  const std::uint32_t nay = std::uint32_t(ay.size());
+  for (int ix = 0; ix < nx; ++ix) {
+    int x0;
+    double wx;
+    locate(ax, ix, &x0, &wx);
+    const int x1 = std::min(x0 + 1, int(ax.size()) - 1);
+    for (int iy = 0; iy < ny; ++iy) {
+      int y0;
+      double wy;
+      locate(ay, iy, &y0, &wy);
+      const int y1 = std::min(y0 + 1, int(ay.size()) - 1);
+      Cell& c = m_cells[std::size_t(ix) * ny + iy];
+      c.anchor = {x0 * nay + y0, x1 * nay + y0, x0 * nay + y1, x1 * nay + y1};
+      c.w = {(1 - wx) * (1 - wy), wx * (1 - wy), (1 - wx) * wy, wx * wy};
+    }
+  }
+}
+
+}  // namespace ellipsis

@@ -1,0 +1,81 @@
+// The visibility guide: anchor lattice stride from the ray budget, exact bits at anchors,
+// bilinear interpolation between them, the floor, and "no guide" cases.
+#include <gtest/gtest.h>
+
+#include "ellipsis/render/capture_geometry.h"
+#include "ellipsis/render/visibility_guide.h"
+#include "ellipsis/scene/embree_scene.h"
+#include "ellipsis/scene/scene.h"
+
+namespace ellipsis {
+namespace {
+
+struct GuideScene {
+  RenderConfig config;
+  Scene scene;
+  CaptureGeometry geometry;
+  std::vector<Vec3> centroids;
+};
+
+GuideScene load_guide_scene(const std::string& text) {
+  auto doc = ConfigDocument::load_string(text, "test.yaml");
+  GuideScene s;
+  s.config = parse_render_config(ConfigNode::root(doc));
+  s.scene = build_scene(s.config);
+  s.geometry = make_capture_geometry(s.config);
+  for (std::size_t f = 0; f < s.scene.triangle_count(); ++f) s.centroids.push_back(s.scene.triangle(f).centroid());
+  return s;
+}
+
+// A 0.2 m quad at z = 0.6 (triangles 0, 1) and, in front of it at z = 0.3, a 0.1 m quad
+// (triangles 2, 3) whose shadow from a scan point s = (x, 0, 0) covers the back quad's centroids
+// at (+-0.033, -+0.033, 0.6) only when s is near x = 0.
+const char* kScene =
+    "scene: {objects: [{shape: quad, size: [0.2, 0.2], position: [0, 0, 0.6]},"
+    "{shape: quad, size: [0.1, 0.1], position: [0, 0, 0.3]}]}\n"
+    "capture: {grid: [9, 1], extent: [1.6, 0.01]}\n"
+    "time: {bins: 8, bin_width: 0.1, start: 0.5}\nground_truth: {enabled: false}\n";
+
+TEST(VisibilityGuide, StrideFollowsTheRayBudget) {
+  const GuideScene s = load_guide_scene(kScene);
+  ASSERT_EQ(s.centroids.size(), 4u);
+  const EmbreeScene rays(s.scene);
+  // 9 x 1 points: stride 1 needs 9 anchors x 4 triangles = 36 rays.
+  EXPECT_EQ(VisibilityGuide(rays, s.geometry, s.centroids, 36).stride(), 1);
+  // 35 rays: stride 2 (anchors 0, 2, 4, 6, 8: 20 rays).
+  EXPECT_EQ(VisibilityGuide(rays, s.geometry, s.centroids, 35).stride(), 2);
+  // Even 2 anchors (8 rays) exceed 4 x 1: no guide, weight 1 everywhere.
+  const VisibilityGuide none(rays, s.geometry, s.centroids, 1);
+  EXPECT_TRUE(none.empty());
+  EXPECT_EQ(none.weight(4, 0), 1.0);
+  EXPECT_TRUE(VisibilityGuide(rays, s.geometry, s.centroids, 0).empty());
+}
+
+TEST(VisibilityGuide, ExactAtAnchorsAndBilinearBetween) {
+  const GuideScene s = load_guide_scene(kScene);
+  const EmbreeScene rays(s.scene);
+  const VisibilityGuide all(rays, s.geometry, s.centroids, 1e6);  // every point an anchor
+  ASSERT_EQ(all.stride(), 1);
+  for (std::size_t p = 0; p < s.geometry.points.size(); ++p)
+    for (std::uint32_t f = 0; f < 4; ++f) {
+      const bool vis = rays.visible(s.geometry.points[p], s.centroids[f]);
+      EXPECT_EQ(all.weight(p, f), vis ? 1.0 : VisibilityGuide::kFloor) << p << " " << f;
+    }
+  // The front quad is seen from everywhere; the back quad's centroids are hidden from the
+  // central scan point (x = 0) and seen from the outer ones (x = +-0.71).
+  for (std::uint32_t f = 2; f < 4; ++f) EXPECT_EQ(all.weight(0, f), 1.0);
+  EXPECT_EQ(all.weight(4, 0), VisibilityGuide::kFloor);
+  EXPECT_EQ(all.weight(0, 0), 1.0);
+  // Stride 2: point 3 lies halfway between anchors 2 and 4, so its weight is their mean.
+  const VisibilityGuide half(rays, s.geometry, s.centroids, 20);
+  ASSERT_EQ(half.stride(), 2);
+  for (std::uint32_t f = 0; f < 4; ++f) {
+    const double b2 = rays.visible(s.geometry.points[2], s.centroids[f]) ? 1 : 0;
+    const double b4 = rays.visible(s.geometry.points[4], s.centroids[f]) ? 1 : 0;
+    EXPECT_DOUBLE_EQ(half.weight(3, f), std::max(0.5 * (b2 + b4), VisibilityGuide::kFloor)) << f;
+    EXPECT_EQ(half.weight(4, f), all.weight(4, f)) << f;
+  }
+}
+
+}  // namespace
+}  // namespace ellipsis
