@@ -1,8 +1,7 @@
 # Bench: the built-in default scene (configs/default.yaml: the Stanford bunny, 64x64 scan, 512
-# bins of 5 mm), with a bench ladder. Heavy: the reference is 2 x 64 ellipsoidal samples per bin
-# over 2M (point, bin) pairs (92 s of a 136 s bench on 2 cores at the first measurement), and even
-# so its own error is 1.7 %: errors below about 2 % cannot be told here (see time_gated.yaml for a
-# converged bunny reference). Run: ellipsis bench bench/bunny.yaml -o out/bench/bunny
+# bins of 5 mm), with a bench ladder. Heavy: the reference is 2 x 128 ellipsoidal samples per bin
+# over 2M (point, bin) pairs (about a minute on 2 cores), its own error about 0.3 %.
+# Run: ellipsis bench bench/bunny.yaml -o out/bench/bunny
 scene:
   objects:
     - shape: mesh
@@ -22,6 +21,6 @@ time: {bins: 512, bin_width: 0.005, start: 0.6}
 ground_truth: {enabled: false}
 bench:
   ladder:
-    pathtrace: [256, 1024, 4096, 16384]
-    ellipsoidal: [1, 2, 4, 8]
-  reference: {method: ellipsoidal, samples: 128}
+    pathtrace: [1024, 4096, 16384, 65536]
+    ellipsoidal: [2, 4, 8, 16, 32, 64]
+  reference: {method: ellipsoidal, samples: 256}

@@ -7,6 +7,7 @@ objects:
     - {shape: disk, weight: 1}
     - {shape: box, size: [1, 0.6, 0.4], weight: 1}
     - {shape: sphere, weight: 1}
+    - {shape: glyph, weight: 2}   # an extruded digit or letter (0-9, A-Z)
   count: [1, 3]
   size: [0.2, 0.5]        # metres: longest side of the object's (unrotated) bounding box
   albedo: [0.4, 1.0]

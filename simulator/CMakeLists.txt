@@ -3,7 +3,8 @@ ellipsis_room_library(ellipsis_geometry src/geometry)
 target_link_libraries(ellipsis_geometry PUBLIC Eigen3::Eigen)
 
 ellipsis_room_library(ellipsis_core src/core)
-target_link_libraries(ellipsis_core PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt TBB::tbb Threads::Threads)
+target_link_libraries(ellipsis_core PUBLIC ellipsis_geometry Eigen3::Eigen yaml-cpp fmt::fmt TBB::tbb
+                                           Threads::Threads)
 
 # Floor 2: captures, images and ground-truth files.
 ellipsis_room_library(ellipsis_io src/io)

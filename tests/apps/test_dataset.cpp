@@ -42,6 +42,7 @@ fs::path write_dataset(const fs::path& dir, int grid, int seed = 11) {
                    << "    - {shape: quad, size: [1, 0.5]}\n"
                    << "    - {shape: disk}\n    - {shape: box, weight: 2}\n"
                    << "    - {shape: sphere, tessellation: 2}\n"
+                   << "    - {shape: glyph, text: SU}\n"
                    << "  count: [1, 3]\n  size: [0.2, 0.6]\n  albedo: [0.3, 0.9]\n"
                    << "  depth: [0.05, 0.9]\n  lateral: [-0.4, 0.4]\n"
                    << "distractors: {count: [0, 2]}\n"
@@ -55,7 +56,7 @@ fs::path write_dataset(const fs::path& dir, int grid, int seed = 11) {
 ellipsis::DatasetConfig shapes_dataset(const std::string& extra = "") {
   auto doc = ellipsis::ConfigDocument::load_string(
       "seed: 5\nobjects:\n  library: [{shape: quad}, {shape: box, size: [1, 2, 0.5]}, "
-      "{shape: sphere}, {shape: disk}]\n  count: [1, 4]\n  size: [0.1, 0.8]\n"
+      "{shape: sphere}, {shape: disk}, {shape: glyph, text: '0123456789'}]\n  count: [1, 4]\n  size: [0.1, 0.8]\n"
       "  depth: [0.0, 1.2]\n  lateral: [-0.5, 0.5]\ndistractors: {count: [0, 3]}\n"
       "base:\n  time: {bins: 300, bin_width: 0.01, start: 0.0}\n" +
           extra,
@@ -84,6 +85,7 @@ TEST(DatasetSampler, ScenesRespectRangesWallAndTimeWindow) {
   const auto d = shapes_dataset();
   std::set<ellipsis::ShapeKind> kinds;
   std::set<std::size_t> counts;
+  std::set<char> digits;
   for (std::uint64_t i = 0; i < 300; ++i) {
     const auto c = ellipsis::sample_scene(d, i, "s.h5");
     ASSERT_GE(c.objects.size(), 1u);
@@ -97,6 +99,11 @@ TEST(DatasetSampler, ScenesRespectRangesWallAndTimeWindow) {
       std::array<double, 3> box{};
       if (o.shape == ellipsis::ShapeKind::Box) box = {o.size[0], o.size[1], o.size[2]};
       if (o.shape == ellipsis::ShapeKind::Quad) box = {o.size[0], o.size[1], 0};
+      if (o.shape == ellipsis::ShapeKind::Glyph) {
+        box = {o.size[0], o.size[1], o.size[2]};
+        ASSERT_EQ(o.text.size(), 1u);
+        digits.insert(o.text[0]);
+      }
       const double r = ellipsis::bounding_radius(o, box);
       EXPECT_GT(o.position[2] - r, 0.0);
       // The configured depth range is honoured unless the clamp had to push the object out.
@@ -107,7 +114,8 @@ TEST(DatasetSampler, ScenesRespectRangesWallAndTimeWindow) {
       EXPECT_LT(b[1], 3.0);
     }
   }
-  EXPECT_EQ(kinds.size(), 4u);   // every library entry is drawn
+  EXPECT_EQ(kinds.size(), 5u);   // every library entry is drawn
+  EXPECT_EQ(digits.size(), 10u);  // and every character of the glyph entry
   EXPECT_GE(counts.size(), 5u);  // 1..4 objects plus 0..3 distractors
 }
 

@@ -1,5 +1,6 @@
 // The visibility guide: anchor lattice stride from the ray budget, exact bits at anchors,
-// bilinear interpolation between them, the floor, and "no guide" cases.
+// bilinear interpolation between them, the floor, large triangles left alone, and "no guide"
+// cases.
 #include <gtest/gtest.h>
 
 #include "ellipsis/render/capture_geometry.h"
@@ -15,6 +16,7 @@ struct GuideScene {
   Scene scene;
   CaptureGeometry geometry;
   std::vector<Vec3> centroids;
+  std::vector<double> diameters;
 };
 
 GuideScene load_guide_scene(const std::string& text) {
@@ -23,7 +25,10 @@ GuideScene load_guide_scene(const std::string& text) {
   s.config = parse_render_config(ConfigNode::root(doc));
   s.scene = build_scene(s.config);
   s.geometry = make_capture_geometry(s.config);
-  for (std::size_t f = 0; f < s.scene.triangle_count(); ++f) s.centroids.push_back(s.scene.triangle(f).centroid());
+  for (std::size_t f = 0; f < s.scene.triangle_count(); ++f) {
+    s.centroids.push_back(s.scene.triangle(f).centroid());
+    s.diameters.push_back(s.scene.triangle(f).diameter());
+  }
   return s;
 }
 
@@ -41,20 +46,26 @@ TEST(VisibilityGuide, StrideFollowsTheRayBudget) {
   ASSERT_EQ(s.centroids.size(), 4u);
   const EmbreeScene rays(s.scene);
   // 9 x 1 points: stride 1 needs 9 anchors x 4 triangles = 36 rays.
-  EXPECT_EQ(VisibilityGuide(rays, s.geometry, s.centroids, 36).stride(), 1);
+  EXPECT_EQ(VisibilityGuide(rays, s.geometry, s.centroids, s.diameters, 36).stride(), 1);
   // 35 rays: stride 2 (anchors 0, 2, 4, 6, 8: 20 rays).
-  EXPECT_EQ(VisibilityGuide(rays, s.geometry, s.centroids, 35).stride(), 2);
+  EXPECT_EQ(VisibilityGuide(rays, s.geometry, s.centroids, s.diameters, 35).stride(), 2);
   // Even 2 anchors (8 rays) exceed 4 x 1: no guide, weight 1 everywhere.
-  const VisibilityGuide none(rays, s.geometry, s.centroids, 1);
+  const VisibilityGuide none(rays, s.geometry, s.centroids, s.diameters, 1);
   EXPECT_TRUE(none.empty());
   EXPECT_EQ(none.weight(4, 0), 1.0);
-  EXPECT_TRUE(VisibilityGuide(rays, s.geometry, s.centroids, 0).empty());
+  EXPECT_TRUE(VisibilityGuide(rays, s.geometry, s.centroids, s.diameters, 0).empty());
 }
 
 TEST(VisibilityGuide, ExactAtAnchorsAndBilinearBetween) {
   const GuideScene s = load_guide_scene(kScene);
   const EmbreeScene rays(s.scene);
-  const VisibilityGuide all(rays, s.geometry, s.centroids, 1e6);  // every point an anchor
+  // These quads are large against their distance, so the guide ignores them...
+  const VisibilityGuide large(rays, s.geometry, s.centroids, s.diameters, 1e6);
+  for (std::size_t p = 0; p < s.geometry.points.size(); ++p)
+    for (std::uint32_t f = 0; f < 4; ++f) EXPECT_EQ(large.weight(p, f), 1.0);
+  // ...unless told they are points.
+  const std::vector<double> points(4, 0.0);
+  const VisibilityGuide all(rays, s.geometry, s.centroids, points, 1e6);  // every point an anchor
   ASSERT_EQ(all.stride(), 1);
   for (std::size_t p = 0; p < s.geometry.points.size(); ++p)
     for (std::uint32_t f = 0; f < 4; ++f) {
@@ -67,7 +78,7 @@ TEST(VisibilityGuide, ExactAtAnchorsAndBilinearBetween) {
   EXPECT_EQ(all.weight(4, 0), VisibilityGuide::kFloor);
   EXPECT_EQ(all.weight(0, 0), 1.0);
   // Stride 2: point 3 lies halfway between anchors 2 and 4, so its weight is their mean.
-  const VisibilityGuide half(rays, s.geometry, s.centroids, 20);
+  const VisibilityGuide half(rays, s.geometry, s.centroids, points, 20);
   ASSERT_EQ(half.stride(), 2);
   for (std::uint32_t f = 0; f < 4; ++f) {
     const double b2 = rays.visible(s.geometry.points[2], s.centroids[f]) ? 1 : 0;

@@ -3,6 +3,8 @@
 // on any machine, and scene i never changes when N grows.
 #include "ellipsis/core/dataset_sampler.h"
 
+#include "ellipsis/geometry/glyph_font.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -23,17 +25,17 @@ Range get_range(const ConfigNode& n, std::string_view key, Range fallback, doubl
 }
 
 LibraryEntry parse_entry(const ConfigNode& n, const MeshBoxFn& mesh_box) {
-  n.expect_keys({"shape", "size", "mesh", "tessellation", "weight"});
+  n.expect_keys({"shape", "size", "mesh", "text", "tessellation", "weight"});
   LibraryEntry e;
   ObjectConfig& o = e.shape;
   o.where = n.location();
   // shape: defaults to mesh when a `mesh` file is given, else required.
   if (!n.has("shape") && !n.has("mesh")) n.fail("a library entry needs 'shape' or 'mesh'");
   const std::string shape =
-      n.get_choice("shape", "mesh", {"quad", "disk", "box", "sphere", "mesh"});
+      n.get_choice("shape", "mesh", {"quad", "disk", "box", "sphere", "glyph", "mesh"});
   // size: the shape's proportions, as in a render config (quad [w, h] default [1, 1]; disk
-  // radius 0.5; box [x, y, z] default [1, 1, 1]; sphere radius 0.5); the sampled `size` range
-  // then sets the scale.
+  // radius 0.5; box [x, y, z] default [1, 1, 1]; sphere radius 0.5; glyph [w, h, depth]
+  // default [5, 7, 1]); the sampled `size` range then sets the scale.
   std::size_t want = 0;
   if (shape == "quad") {
     o.shape = ShapeKind::Quad;
@@ -51,6 +53,10 @@ LibraryEntry parse_entry(const ConfigNode& n, const MeshBoxFn& mesh_box) {
     o.shape = ShapeKind::Sphere;
     o.size = {0.5};
     want = 1;
+  } else if (shape == "glyph") {
+    o.shape = ShapeKind::Glyph;
+    o.size = {5, 7, 1};
+    want = 3;
   } else
     o.shape = ShapeKind::Mesh;
   const ConfigNode size = n.child("size");
@@ -84,6 +90,16 @@ LibraryEntry parse_entry(const ConfigNode& n, const MeshBoxFn& mesh_box) {
         e.box = {o.size[0], o.size[1], o.size[2]};
         break;
     }
+  }
+  // text (glyph only): the characters to draw from, uniformly (default: every digit and letter).
+  if (o.shape == ShapeKind::Glyph) {
+    o.text = n.get_string("text", std::string(glyph_characters()));
+    if (o.text.empty()) n.child("text").fail("'text' needs at least one character");
+    for (char c : o.text)
+      if (!is_glyph_character(c))
+        n.child("text").fail(fmt::format("no glyph for '{}'; glyphs: {}", c, glyph_characters()));
+  } else if (n.has("text")) {
+    n.child("text").fail("'text' is only valid with shape: glyph");
   }
   // tessellation: as in a render config (disk rim segments, default 64; sphere level, 4).
   if (o.shape == ShapeKind::Disk)
@@ -154,6 +170,8 @@ bool draw_objects(Pcg32& rng, const ObjectPrior& p, const RenderConfig& base,
   for (long long k = 0; k < count; ++k) {
     const LibraryEntry& e = pick(rng, p.library);
     ObjectConfig o = e.shape;
+    if (o.shape == ShapeKind::Glyph)  // one of the entry's characters
+      o.text = std::string(1, o.text[std::min(o.text.size() - 1, std::size_t(rng.next_double() * double(o.text.size())))]);
     const double longest = std::max({e.box[0], e.box[1], e.box[2]});
     o.scale = uniform(rng, p.size) / longest;
     o.albedo = uniform(rng, p.albedo);

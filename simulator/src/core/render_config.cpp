@@ -7,6 +7,8 @@
 
 #include <cstdlib>
 
+#include "ellipsis/geometry/glyph_font.h"
+
 namespace ellipsis {
 
 const char* to_string(ShapeKind kind) {
@@ -15,6 +17,7 @@ const char* to_string(ShapeKind kind) {
     case ShapeKind::Disk: return "disk";
     case ShapeKind::Box: return "box";
     case ShapeKind::Sphere: return "sphere";
+    case ShapeKind::Glyph: return "glyph";
     case ShapeKind::Mesh: return "mesh";
   }
   return "?";
@@ -33,25 +36,29 @@ namespace {
 constexpr double kHuge = 1e6;  // metres: bound on any length, to reject typos like 1e30
 
 ObjectConfig parse_object(const ConfigNode& n) {
-  n.expect_keys({"shape", "size", "mesh", "position", "rotation", "scale", "albedo",
+  n.expect_keys({"shape", "size", "mesh", "text", "position", "rotation", "scale", "albedo",
                  "tessellation"});
   ObjectConfig o;
   o.where = n.location();
-  if (!n.has("shape")) n.fail("missing key 'shape' (quad | disk | box | sphere | mesh)");
-  const std::string shape = n.get_choice("shape", "quad", {"quad", "disk", "box", "sphere", "mesh"});
-  o.shape = shape == "quad"   ? ShapeKind::Quad
-            : shape == "disk" ? ShapeKind::Disk
-            : shape == "box"  ? ShapeKind::Box
+  if (!n.has("shape")) n.fail("missing key 'shape' (quad | disk | box | sphere | glyph | mesh)");
+  const std::string shape =
+      n.get_choice("shape", "quad", {"quad", "disk", "box", "sphere", "glyph", "mesh"});
+  o.shape = shape == "quad"     ? ShapeKind::Quad
+            : shape == "disk"   ? ShapeKind::Disk
+            : shape == "box"    ? ShapeKind::Box
             : shape == "sphere" ? ShapeKind::Sphere
+            : shape == "glyph"  ? ShapeKind::Glyph
                                 : ShapeKind::Mesh;
   // size: quad [w, h] (default [0.5, 0.5]); disk radius (0.25); box [x, y, z] ([0.3]*3);
-  // sphere radius (0.2). Unused (and rejected) for meshes, which take `scale`.
+  // sphere radius (0.2); glyph [w, h, depth] ([0.25, 0.35, 0.05]). Unused (and rejected) for
+  // meshes, which take `scale`.
   std::size_t want = 0;
   switch (o.shape) {
     case ShapeKind::Quad: o.size = {0.5, 0.5}; want = 2; break;
     case ShapeKind::Disk: o.size = {0.25}; want = 1; break;
     case ShapeKind::Box: o.size = {0.3, 0.3, 0.3}; want = 3; break;
     case ShapeKind::Sphere: o.size = {0.2}; want = 1; break;
+    case ShapeKind::Glyph: o.size = {0.25, 0.35, 0.05}; want = 3; break;
     case ShapeKind::Mesh: want = 0; break;
   }
   const ConfigNode size = n.child("size");
@@ -68,6 +75,15 @@ ObjectConfig parse_object(const ConfigNode& n) {
     o.mesh = n.get_path("mesh", {});
   } else if (n.has("mesh")) {
     n.child("mesh").fail("'mesh' is only valid with shape: mesh");
+  }
+  // text (glyph only, required): one character of scene/glyph.h's font, 0-9 or A-Z.
+  if (o.shape == ShapeKind::Glyph) {
+    if (!n.has("text")) n.fail("shape 'glyph' needs a 'text' (one character, 0-9 or A-Z)");
+    o.text = n.get_string("text", "");
+    if (o.text.size() != 1 || !is_glyph_character(o.text[0]))
+      n.child("text").fail(fmt::format("'text' must be one character of {}", glyph_characters()));
+  } else if (n.has("text")) {
+    n.child("text").fail("'text' is only valid with shape: glyph");
   }
   o.position = n.get_doubles<3>("position", {0.0, 0.0, 0.5});
   for (double p : o.position)
@@ -215,6 +231,7 @@ std::string to_yaml(const RenderConfig& c) {
       e << YAML::Key << "mesh" << YAML::Value << o.mesh.string();
     } else {
       e << YAML::Key << "size" << YAML::Value << YAML::Flow << o.size;
+      if (o.shape == ShapeKind::Glyph) e << YAML::Key << "text" << YAML::Value << o.text;
     }
     e << YAML::Key << "position" << YAML::Value;
     emit_seq(e, o.position);

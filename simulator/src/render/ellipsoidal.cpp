@@ -153,7 +153,7 @@ class EllipsoidalEstimator final : public Estimator {
     // The guide is built from rays in every visibility mode, so the shortcuts of
     // choose_visibility() change no random decision (tests compare them sample for sample).
     if (m_visibility != VisibilityMode::None && config.render.guide_rays > 0)
-      m_guide = VisibilityGuide(rays, g, m_centroid, double(config.render.guide_rays));
+      m_guide = VisibilityGuide(rays, g, m_centroid, m_diameter, double(config.render.guide_rays));
   }
 
   const char* name() const override { return "ellipsoidal"; }

@@ -34,7 +34,8 @@ void locate(const std::vector<int>& a, int i, int* k, double* w1) {
 }  // namespace
 
 VisibilityGuide::VisibilityGuide(const EmbreeScene& rays, const CaptureGeometry& geometry,
-                                 const std::vector<Vec3>& centroids, double max_rays) {
+                                 const std::vector<Vec3>& centroids,
+                                 const std::vector<double>& diameters, double max_rays) {
   const std::size_t n = centroids.size();
   const int nx = geometry.nx, ny = geometry.ny;
   if (n == 0 || nx * ny < 4 || !(max_rays > 0)) return;
@@ -52,7 +53,12 @@ VisibilityGuide::VisibilityGuide(const EmbreeScene& rays, const CaptureGeometry&
   m_bits.assign(na * n, 0);
   parallel_for(na, [&](std::size_t a) {
     const Vec3& s = geometry.points[std::size_t(ax[a / ay.size()]) * ny + ay[a % ay.size()]];
-    for (std::size_t f = 0; f < n; ++f) m_bits[a * n + f] = rays.visible(s, centroids[f]) ? 1 : 0;
+    for (std::size_t f = 0; f < n; ++f) {
+      // A triangle that is not small against its distance can be partly visible whatever its
+      // centroid says (and the part in a given bin need not be the centroid's): no guidance.
+      const bool small = diameters[f] < kSmall * (centroids[f] - s).norm();
+      m_bits[a * n + f] = !small || rays.visible(s, centroids[f]) ? 1 : 0;
+    }
   });
   // Scan point (ix, iy) is geometry.points[ix * ny + iy].
   m_cells.resize(geometry.points.size());

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "ellipsis/scene/glyph.h"
 #include "ellipsis/scene/mesh_loader.h"
 #include "ellipsis/scene/shapes.h"
 
@@ -58,6 +59,7 @@ Scene build_scene(const RenderConfig& config) {
       case ShapeKind::Disk: local = make_disk(o.size[0], o.tessellation); break;
       case ShapeKind::Box: local = make_box(o.size[0], o.size[1], o.size[2]); break;
       case ShapeKind::Sphere: local = make_sphere(o.size[0], o.tessellation); break;
+      case ShapeKind::Glyph: local = make_glyph(o.text.at(0), o.size[0], o.size[1], o.size[2]); break;
       case ShapeKind::Mesh: {
         local = load_mesh(o.mesh, o.where);
         const auto b = local.bounds();

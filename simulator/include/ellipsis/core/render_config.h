@@ -15,11 +15,13 @@
 
 namespace ellipsis {
 
-enum class ShapeKind { Quad, Disk, Box, Sphere, Mesh };
+enum class ShapeKind { Quad, Disk, Box, Sphere, Glyph, Mesh };
 
 struct ObjectConfig {
   ShapeKind shape = ShapeKind::Quad;
-  std::vector<double> size;           // quad [w, h]; disk [r]; box [x, y, z]; sphere [r]
+  std::vector<double> size;           // quad [w, h]; disk [r]; box [x, y, z]; sphere [r];
+                                      // glyph [w, h, depth]
+  std::string text;                   // glyph: its character (0-9, A-Z)
   std::filesystem::path mesh;         // shape: mesh (resolved against the config's directory)
   std::array<double, 3> position{0, 0, 0.5};
   std::array<double, 3> rotation{0, 0, 0};  // degrees, R = Rz Ry Rx, about the object's centre

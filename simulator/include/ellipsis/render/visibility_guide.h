@@ -3,7 +3,8 @@
 // of the samples would go to triangles the scan point cannot see (on the bunny about half the
 // candidate area). The guide traces, from a coarse lattice of "anchor" scan points, one ray to
 // every triangle's centroid, and gives, for any scan point and triangle, the bilinear
-// interpolation of those bits among the four anchors around the point, floored at kFloor.
+// interpolation of those bits among the four anchors around the point, floored at kFloor. Only
+// triangles small against their distance are guided (others count as visible).
 //
 // It is an importance heuristic only: the estimator multiplies its pick weights by it, the pick
 // probability stays > 0 for every triangle (the floor), and each sample's own visibility is
@@ -24,6 +25,7 @@ class EmbreeScene;
 class VisibilityGuide {
  public:
   static constexpr double kFloor = 0.05;
+  static constexpr double kSmall = 0.05;
 
   // No guide: weight() is 1 everywhere.
   VisibilityGuide() = default;
@@ -31,8 +33,11 @@ class VisibilityGuide {
   // smallest stride whose rays (anchors x centroids) fit in max_rays; no guide (weight 1) when
   // even one anchor per grid corner would exceed 4 x max_rays, or the grid has < 4 points.
   // max_rays is capped at 5e7 (one byte per ray).
+  // Triangles whose diameter is not below kSmall x their distance from an anchor count as
+  // visible from it (one centroid says little about a large triangle).
   VisibilityGuide(const EmbreeScene& rays, const CaptureGeometry& geometry,
-                  const std::vector<Vec3>& centroids, double max_rays);
+                  const std::vector<Vec3>& centroids, const std::vector<double>& diameters,
+                  double max_rays);
 
   bool empty() const { return m_bits.empty(); }
   int stride() const { return m_stride; }
