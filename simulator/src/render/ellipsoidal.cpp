@@ -108,6 +108,7 @@ struct TriangleState {
   double beta = 1;         // uniform share of its tau density
   int k_first = 0, k_last = -1;  // the bins its exact range spans
   bool use_tent = false;
+  std::int32_t setup = -1;  // its SectionSetup in Scratch::setups, once a sample needed it
 };
 
 // Per-thread state, reused across scan points so the hot path does not allocate.
@@ -121,6 +122,7 @@ struct Scratch {
   std::vector<std::uint32_t> bin_cands, fill;
   std::vector<double> bin_weight;  // proxy total of each bin
   std::vector<std::uint32_t> arc_strata;
+  std::vector<SectionSetup> setups;  // tau-independent section data, per sampled triangle
 };
 
 class EllipsoidalEstimator final : public Estimator {
@@ -180,7 +182,8 @@ class EllipsoidalEstimator final : public Estimator {
     sc.query.query(std::max(0.0, t0 + k0 * dt), t0 + (k1 + 1) * dt, &sc.ids, &sc.ranges);
     const int nb = k1 - k0 + 1;
     const std::size_t nt = sc.ids.size();
-    sc.tri.resize(nt);
+    sc.tri.assign(nt, TriangleState{});
+    sc.setups.clear();
     sc.bin_cands.assign(nb + 1, 0);
     const double inv_dt = 1.0 / dt;
     for (std::size_t i = 0; i < nt; ++i) {
@@ -376,7 +379,13 @@ class EllipsoidalEstimator final : public Estimator {
           c.beta / c.len + (c.beta < 1.0 ? (1.0 - c.beta) * tent.pdf(tau) / c.tent_mass : 0.0);
       if (!(pdf_tau > 0.0)) continue;
       EllipseSection sec;
-      if (!compute_section(prepare_section(foci, m_bvh.triangle(id)), tau, &sec)) continue;
+      // The tau-independent part of the section, once per (scan point, triangle).
+      TriangleState& ts = sc.tri[c.index];
+      if (ts.setup < 0) {
+        ts.setup = std::int32_t(sc.setups.size());
+        sc.setups.push_back(prepare_section(foci, m_bvh.triangle(id)));
+      }
+      if (!compute_section(sc.setups[std::size_t(ts.setup)], tau, &sec)) continue;
       ArcSample smp;
       if (!sample_arcs(sec, u_arc, &smp)) continue;
       const Vec3 d = smp.x - s;

@@ -4,7 +4,8 @@
 // candidate area). The guide traces, from a coarse lattice of "anchor" scan points, one ray to
 // every triangle's centroid, and gives, for any scan point and triangle, the bilinear
 // interpolation of those bits among the four anchors around the point, floored at kFloor. Only
-// triangles small against their distance are guided (others count as visible).
+// triangles small against their distance (diameter < kSmall x distance) are guided; others
+// count as visible.
 //
 // It is an importance heuristic only: the estimator multiplies its pick weights by it, the pick
 // probability stays > 0 for every triangle (the floor), and each sample's own visibility is
@@ -25,7 +26,7 @@ class EmbreeScene;
 class VisibilityGuide {
  public:
   static constexpr double kFloor = 0.05;
-  static constexpr double kSmall = 0.05;
+  static constexpr double kSmall = 0.2;
 
   // No guide: weight() is 1 everywhere.
   VisibilityGuide() = default;
