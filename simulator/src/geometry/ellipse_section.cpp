@@ -89,6 +89,13 @@ SectionSetup prepare_section(const Foci& foci, const Triangle& tri) {
     }
     s.ec[i] = s.en[i][0] * y[i][0] + s.en[i][1] * y[i][1];
   }
+  s.sphere = foci.h == 0.0;
+  if (s.sphere) {
+    for (int i = 0; i < 3; ++i) {
+      s.en_norm[i] = std::sqrt(s.en[i][0] * s.en[i][0] + s.en[i][1] * s.en[i][1]);
+      s.alpha[i] = std::atan2(s.en[i][1], s.en[i][0]);
+    }
+  }
   s.degenerate = false;
   return s;
 }
@@ -136,8 +143,15 @@ bool compute_section_excess(const SectionSetup& s, double delta, EllipseSection*
   ArcSet& arcs = out->arcs;
   arcs.set_full();
   for (int e = 0; e < 3; ++e) {
-    const double wx = m1 * s.en[e][0], wy = m2 * s.en[e][1];
-    const double rho = std::sqrt(wx * wx + wy * wy);
+    double rho, alpha;
+    if (s.sphere) {  // m1 = m2 (to rounding): the direction is the edge normal's
+      rho = m2 * s.en_norm[e];
+      alpha = s.alpha[e];
+    } else {
+      const double wx = m1 * s.en[e][0], wy = m2 * s.en[e][1];
+      rho = std::sqrt(wx * wx + wy * wy);
+      alpha = std::atan2(wy, wx);
+    }
     if (!(rho > 0.0)) continue;
     // Signed distance of the ellipse centre inside edge e, over the ellipse's "radius" there.
     const double inside = s.en[e][0] * yc - s.ec[e];
@@ -148,7 +162,6 @@ bool compute_section_excess(const SectionSetup& s, double delta, EllipseSection*
       return false;
     }
     const double beta = std::acos(gamma);
-    const double alpha = std::atan2(wy, wx);
     arcs.intersect(alpha - beta, 2.0 * beta);
     if (arcs.count == 0) return false;
   }

@@ -44,6 +44,10 @@ struct SectionSetup {
   double kappa = 0.0;      // h^2 dn un |v|
   double en[3][2] = {};    // inward unit edge normals in the (a1, a2) frame (edge i: p_i -> p_i+1)
   double ec[3] = {};       // en_i . y_i (y_i = frame coordinates of vertex i)
+  // Sphere (h = 0): the section is a circle (m1 = m2), so each edge's clipping direction
+  // atan2(en_i) and |en_i| do not depend on tau; kept here to save an atan2 and a sqrt per edge.
+  bool sphere = false;
+  double alpha[3] = {}, en_norm[3] = {};
   PathLengthRange range;   // exact path-length range over the triangle
   // The same range as excess path length delta = tau - |f1 - f2| (>= 0), with the lower end
   // rounded down to 0 when it is within rounding of 0 (the focal segment meets the triangle).
