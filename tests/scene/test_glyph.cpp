@@ -55,7 +55,9 @@ TEST(Glyph, EveryCharacterIsAClosedOutwardPrismOfItsCells) {
         vertical_sides += !glyph_cell(c, col - 1, row) + !glyph_cell(c, col + 1, row);
         horizontal_sides += !glyph_cell(c, col, row - 1) + !glyph_cell(c, col, row + 1);
       }
-    EXPECT_NEAR(area, 2 * cells * cw * ch + vertical_sides * ch * d + horizontal_sides * cw * d, 1e-14) << c;
+    EXPECT_NEAR(area, 2 * cells * cw * ch + vertical_sides * ch * d + horizontal_sides * cw * d,
+                1e-14)
+        << c;
     // Straight edges inside a face are shared between its two triangles, and sides between
     // diagonal neighbours meet along one line; each directed edge must still be paired.
     for (const auto& [e, count] : edges) {
@@ -106,7 +108,8 @@ std::string config_error(const std::string& text) {
 }
 
 TEST(Glyph, ConfigKeysAndErrors) {
-  const RenderConfig c = parse("scene: {objects: [{shape: glyph, text: S, size: [0.2, 0.3, 0.02]}]}\n");
+  const RenderConfig c =
+      parse("scene: {objects: [{shape: glyph, text: S, size: [0.2, 0.3, 0.02]}]}\n");
   ASSERT_EQ(c.objects.size(), 1u);
   EXPECT_EQ(c.objects[0].shape, ShapeKind::Glyph);
   EXPECT_EQ(c.objects[0].text, "S");

@@ -57,9 +57,13 @@ std::size_t glyph_index(char c) {
 
 }  // namespace
 
-std::string_view glyph_characters() { return kCharacters; }
+std::string_view glyph_characters() {
+  return kCharacters;
+}
 
-bool is_glyph_character(char c) { return glyph_index(c) != std::string_view::npos; }
+bool is_glyph_character(char c) {
+  return glyph_index(c) != std::string_view::npos;
+}
 
 bool glyph_cell(char c, int col, int row) {
   const std::size_t i = glyph_index(c);

@@ -94,18 +94,18 @@ struct Tent {
 struct Candidate {
   std::uint32_t index;        // into Scratch::ids
   double lo, len;             // part of the bin inside the triangle's path-length range
-  double w;                   // contribution proxy (then: probability of picking it)
+  double w;                   // contribution proxy (pick weight)
   double cdf;                 // cumulative probability up to and including it
   double tent_lo, tent_mass;  // tent CDF at lo, and its mass over [lo, lo + len]
   double beta;                // weight of the uniform component of the tau density
-  double p = 0.0;
+  double p = 0.0;             // probability of picking it: w / (sum of the bin's w)
 };
 
 // What a scan point knows of one triangle the query returned.
 struct TriangleState {
   Tent tent;
-  double base_weight = 0;  // area x integrand proxy x anchor visibility
-  double beta = 1;         // uniform share of its tau density
+  double base_weight = 0;        // area x integrand proxy x anchor visibility
+  double beta = 1;               // uniform share of its tau density
   int k_first = 0, k_last = -1;  // the bins its exact range spans
   bool use_tent = false;
   std::int32_t setup = -1;  // its SectionSetup in Scratch::setups, once a sample needed it
@@ -145,8 +145,8 @@ class EllipsoidalEstimator final : public Estimator {
       m_centroid.push_back(t.centroid());
       m_area.push_back(t.area());
       m_diameter.push_back(t.diameter());
-      m_edge_length2.push_back({(t.p1 - t.p0).squaredNorm(), (t.p2 - t.p1).squaredNorm(),
-                                (t.p0 - t.p2).squaredNorm()});
+      m_edge_length2.push_back(
+          {(t.p1 - t.p0).squaredNorm(), (t.p2 - t.p1).squaredNorm(), (t.p0 - t.p2).squaredNorm()});
     }
     const double k = g.wall_albedo / std::numbers::pi;
     m_k = k * k / std::numbers::pi;
@@ -229,8 +229,9 @@ class EllipsoidalEstimator final : public Estimator {
     }
     for (int k = 0; k < nb; ++k) sc.bin_cands[k + 1] += sc.bin_cands[k];
 
-    // Candidates of every bin (CSR: bin k's are sc.cands[bin_cands[k - k0], bin_cands[k - k0 + 1])),
-    // in query order, with their proxies: the triangle's proxy times its area share in the bin.
+    // Candidates of every bin (CSR: bin k's are sc.cands[bin_cands[k - k0], bin_cands[k - k0 +
+    // 1])), in query order, with their proxies: the triangle's proxy times its area share in the
+    // bin.
     sc.cands.resize(sc.bin_cands[nb]);
     sc.fill.assign(sc.bin_cands.begin(), sc.bin_cands.end() - 1);
     sc.bin_weight.assign(nb, 0.0);
@@ -253,7 +254,7 @@ class EllipsoidalEstimator final : public Estimator {
           share = mass + 0.05 * share;  // the tent's area share, floored by the overlap length
         }
         const double w = len > 0.0 ? ts.base_weight * share : 0.0;
-        sc.cands[sc.fill[k - k0]++] = {std::uint32_t(i), lo, len, w, 0.0, t_lo, mass,
+        sc.cands[sc.fill[k - k0]++] = {std::uint32_t(i),          lo, len, w, 0.0, t_lo, mass,
                                        mass > 0.0 ? ts.beta : 1.0};
         sc.bin_weight[k - k0] += w;
       }
@@ -338,9 +339,12 @@ class EllipsoidalEstimator final : public Estimator {
   bool visible(std::uint32_t id, const Vec3& s, const Vec3& x) const {
     switch (m_visibility) {
       case VisibilityMode::None:
-      case VisibilityMode::Coplanar: return true;
-      case VisibilityMode::ConvexFacing: return m_normal[id].dot(s - x) > 0.0;
-      case VisibilityMode::Rays: return m_rays.visible(s, x);
+      case VisibilityMode::Coplanar:
+        return true;
+      case VisibilityMode::ConvexFacing:
+        return m_normal[id].dot(s - x) > 0.0;
+      case VisibilityMode::Rays:
+        return m_rays.visible(s, x);
     }
     return true;
   }

@@ -30,11 +30,11 @@ TriangleMesh make_glyph(char c, double width, double height, double depth) {
     for (int col = 0; col < kGlyphCols; ++col) {
       if (!filled(col, row)) continue;
       // Column 0 at +x: seen from the wall (+x to the left), the glyph reads left to right.
-      const double xa = 0.5 * width - (col + 1) * cw, xb = xa + cw;  // xa < xb
-      const double yb = 0.5 * height - row * ch, ya = yb - ch;       // ya < yb
+      const double xa = 0.5 * width - (col + 1) * cw, xb = xa + cw;         // xa < xb
+      const double yb = 0.5 * height - row * ch, ya = yb - ch;              // ya < yb
       add_quad(m, {xa, ya, z0}, {xa, yb, z0}, {xb, yb, z0}, {xb, ya, z0});  // front (-z)
       add_quad(m, {xa, ya, z1}, {xb, ya, z1}, {xb, yb, z1}, {xa, yb, z1});  // back (+z)
-      if (!filled(col - 1, row))  // neighbour at larger x
+      if (!filled(col - 1, row))                                            // neighbour at larger x
         add_quad(m, {xb, ya, z0}, {xb, yb, z0}, {xb, yb, z1}, {xb, ya, z1});
       if (!filled(col + 1, row))  // neighbour at smaller x
         add_quad(m, {xa, ya, z0}, {xa, ya, z1}, {xa, yb, z1}, {xa, yb, z0});

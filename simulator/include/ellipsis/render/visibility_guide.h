@@ -47,7 +47,8 @@ class VisibilityGuide {
     if (m_bits.empty()) return 1.0;
     const Cell& c = m_cells[point];
     double v = 0.0;
-    for (int q = 0; q < 4; ++q) v += c.w[q] * m_bits[std::size_t(c.anchor[q]) * m_triangles + triangle];
+    for (int q = 0; q < 4; ++q)
+      v += c.w[q] * m_bits[std::size_t(c.anchor[q]) * m_triangles + triangle];
     return v > kFloor ? v : kFloor;
   }
 

@@ -1,6 +1,7 @@
 // Extruded glyphs: the digits 0-9 and the letters A-Z of the 5 x 7 dot-matrix font of
-// geometry/glyph_font.h, extruded into closed prisms. NLOS papers use such cut-out letters and digits as
-// hidden objects (the Stanford "S" and "U"); the dataset sampler draws them from its library.
+// geometry/glyph_font.h, extruded into closed prisms. NLOS papers use such cut-out letters and
+// digits as hidden objects (the Stanford "S" and "U"); the dataset sampler draws them from its
+// library.
 #pragma once
 
 #include "ellipsis/geometry/glyph_font.h"
