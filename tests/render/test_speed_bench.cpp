@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "ellipsis/core/error.h"
+#include "ellipsis/render/estimator.h"
 #include "ellipsis/render/speed_bench.h"
 
 namespace ellipsis {
@@ -201,6 +202,10 @@ TEST(SpeedBenchReference, CachedByConfigHash) {
   moved.objects[0].position[2] = 0.46;
   EXPECT_NE(hash_hex(reference_identity(moved, RenderMethod::Ellipsoidal, 256)), a.key);
   EXPECT_NE(hash_hex(reference_identity(c.render, RenderMethod::Ellipsoidal, 512)), a.key);
+  // A reference rendered by another sampler revision is another reference.
+  const std::string id = reference_identity(c.render, RenderMethod::Ellipsoidal, 256);
+  EXPECT_NE(id.find("estimator_revision: " + std::to_string(kEstimatorRevision) + "\n"),
+            std::string::npos);
   // The two halves are independent: twice the samples, about 1/sqrt(2) the error.
   const BenchReference big = get_reference(c.render, RenderMethod::Ellipsoidal, 1024, {}, 1);
   EXPECT_FALSE(big.from_cache);

@@ -5,7 +5,8 @@
 // estimator; the bench's other estimator, converging to the same values, is the check of that.
 //
 // Cache: <cache_dir>/<key>.ref (binary: magic, identity text, metadata, float32 H) and
-// <key>.yaml (the identity, for people). key = FNV-1a 64 of reference_identity(), and the
+// <key>.yaml (the identity, for people). key = FNV-1a 64 of reference_identity() (the resolved
+// scene, reference method and budget, mesh bytes, program version and kEstimatorRevision), and the
 // identity is stored in the file and compared on load, so a hash collision cannot serve a wrong
 // reference. Writes are atomic.
 #include <fmt/format.h>
@@ -17,7 +18,9 @@
 #include <sstream>
 
 #include "ellipsis/core/error.h"
+#include "ellipsis/core/version.h"
 #include "ellipsis/io/atomic_file.h"
+#include "ellipsis/render/estimator.h"
 #include "ellipsis/render/renderer.h"
 #include "ellipsis/render/speed_bench.h"
 
@@ -129,7 +132,9 @@ std::string hash_hex(const std::string& text) {
 }
 
 std::string reference_identity(const RenderConfig& render, RenderMethod method, long long samples) {
-  std::string id = "# reference identity v1\n" + to_yaml(reference_config(render, method, samples));
+  std::string id = fmt::format("# reference identity v2\nellipsis: {}\nestimator_revision: {}\n",
+                               version_string(), kEstimatorRevision) +
+                   to_yaml(reference_config(render, method, samples));
   id += "\nmesh_files:\n";
   for (const auto& o : render.objects)
     if (o.shape == ShapeKind::Mesh)

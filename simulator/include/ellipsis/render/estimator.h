@@ -16,6 +16,11 @@ namespace ellipsis {
 struct Scene;
 class EmbreeScene;
 
+// Revision of the estimators' sampling: bump it whenever a change alters what an estimator
+// produces for a given seed (its noise, not only its mean). Cached bench references carry it in
+// their identity, so a reference rendered by an older sampler is not reused.
+inline constexpr int kEstimatorRevision = 2;
+
 class Estimator {
  public:
   virtual ~Estimator() = default;
