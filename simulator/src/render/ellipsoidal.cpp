@@ -351,17 +351,23 @@ class EllipsoidalEstimator final : public Estimator {
 
   double sample_bin(Scratch& sc, std::uint32_t c0, std::uint32_t c1, const Foci& foci,
                     const Vec3& s, const Vec3& nw, long long n, Pcg32& rng) const {
-    // Latin-hypercube pairing: the arc numbers are stratified too, in a random order.
-    sc.arc_strata.resize(std::size_t(n));
-    for (long long i = 0; i < n; ++i) sc.arc_strata[i] = std::uint32_t(i);
-    for (long long i = n - 1; i > 0; --i)
-      std::swap(sc.arc_strata[i], sc.arc_strata[rng.next_u32() % std::uint32_t(i + 1)]);
+    // Latin-hypercube pairing: the arc numbers are stratified too, in a random order (up to
+    // kMaxArcStrata samples per bin; beyond, plain uniform numbers, so memory stays bounded).
+    constexpr long long kMaxArcStrata = 1 << 14;
+    const bool lhs = n <= kMaxArcStrata;
+    if (lhs) {
+      sc.arc_strata.resize(std::size_t(n));
+      for (long long i = 0; i < n; ++i) sc.arc_strata[i] = std::uint32_t(i);
+      for (long long i = n - 1; i > 0; --i)
+        std::swap(sc.arc_strata[i], sc.arc_strata[rng.next_u32() % std::uint32_t(i + 1)]);
+    }
     double sum = 0.0;
     std::uint32_t j = c0;
     for (long long i = 0; i < n; ++i) {
       // One stratified number picks the candidate (inverse CDF) and tau inside its overlap.
       const double u = (double(i) + rng.next_double()) / double(n);
-      const double u_arc = (double(sc.arc_strata[i]) + rng.next_double()) / double(n);
+      const double u_arc =
+          lhs ? (double(sc.arc_strata[i]) + rng.next_double()) / double(n) : rng.next_double();
       // u increases with i: search forward from the last pick.
       j = std::uint32_t(std::upper_bound(sc.cands.begin() + j, sc.cands.begin() + (c1 - 1), u,
                                          [](double x, const Candidate& c) { return x < c.cdf; }) -
