@@ -94,11 +94,9 @@ struct Tent {
 struct Candidate {
   std::uint32_t index;        // into Scratch::ids
   double lo, len;             // part of the bin inside the triangle's path-length range
-  double w;                   // contribution proxy (pick weight)
+  double p;                   // pick weight w_j, then (normalise) its probability w_j / sum w
   double cdf;                 // cumulative probability up to and including it
   double tent_lo, tent_mass;  // tent CDF at lo, and its mass over [lo, lo + len]
-  double beta;                // weight of the uniform component of the tau density
-  double p = 0.0;             // probability of picking it: w / (sum of the bin's w)
 };
 
 // What a scan point knows of one triangle the query returned.
@@ -254,8 +252,7 @@ class EllipsoidalEstimator final : public Estimator {
           share = mass + 0.05 * share;  // the tent's area share, floored by the overlap length
         }
         const double w = len > 0.0 ? ts.base_weight * share : 0.0;
-        sc.cands[sc.fill[k - k0]++] = {std::uint32_t(i),          lo, len, w, 0.0, t_lo, mass,
-                                       mass > 0.0 ? ts.beta : 1.0};
+        sc.cands[sc.fill[k - k0]++] = {std::uint32_t(i), lo, len, w, 0.0, t_lo, mass};
         sc.bin_weight[k - k0] += w;
       }
     }
@@ -328,7 +325,7 @@ class EllipsoidalEstimator final : public Estimator {
     std::uint32_t last = c0;
     for (std::uint32_t j = c0; j < c1; ++j) {
       Candidate& c = sc.cands[j];
-      c.p = c.w * inv;
+      c.p *= inv;
       cdf += c.p;
       c.cdf = cdf;
       if (c.p > 0.0) last = j;
@@ -377,16 +374,18 @@ class EllipsoidalEstimator final : public Estimator {
       const Tent& tent = sc.tri[c.index].tent;
       const double c_lo = j > c0 ? sc.cands[j - 1].cdf : 0.0;
       const double v = std::clamp((u - c_lo) / c.p, 0.0, 1.0);
+      // Uniform share of the tau density: the triangle's, or all of it without a tent mass.
+      const double beta = c.tent_mass > 0.0 ? sc.tri[c.index].beta : 1.0;
       // tau from the mixture beta * uniform + (1 - beta) * tent, restricted to the overlap.
       double tau;
-      if (v < c.beta) {
-        tau = c.lo + (v / c.beta) * c.len;
+      if (v < beta) {
+        tau = c.lo + (v / beta) * c.len;
       } else {
-        const double w = (v - c.beta) / (1.0 - c.beta);
+        const double w = (v - beta) / (1.0 - beta);
         tau = std::clamp(tent.inverse(c.tent_lo + w * c.tent_mass), c.lo, c.lo + c.len);
       }
       const double pdf_tau =
-          c.beta / c.len + (c.beta < 1.0 ? (1.0 - c.beta) * tent.pdf(tau) / c.tent_mass : 0.0);
+          beta / c.len + (beta < 1.0 ? (1.0 - beta) * tent.pdf(tau) / c.tent_mass : 0.0);
       if (!(pdf_tau > 0.0)) continue;
       EllipseSection sec;
       // The tau-independent part of the section, once per (scan point, triangle).
