@@ -192,6 +192,14 @@ class EllipsoidalEstimator final : public Estimator {
       ts.k_first = std::max(k0, int(std::floor((r.min - t0) * inv_dt)));
       ts.k_last = std::min(k1, int(std::floor((r.max - t0) * inv_dt)));
       if (ts.k_first > ts.k_last) continue;
+      const double guide = m_guide.weight(point, id);
+      ts.base_weight = m_area[id] * proxy(id, s, nw) * guide;
+      for (int k = ts.k_first; k <= ts.k_last; ++k) ++sc.bin_cands[k - k0 + 1];
+      ts.use_tent = false;
+      ts.beta = 1.0;
+      // Hidden from all four anchors: rarely picked (5 % weight) and its samples mostly
+      // occluded, so the cheap uniform tau model will do (still p > 0: unbiased).
+      if (guide <= VisibilityGuide::kFloor) continue;
       const double d0 = 2 * (tri.p0 - s).norm(), d1 = 2 * (tri.p1 - s).norm(),
                    d2 = 2 * (tri.p2 - s).norm();
       std::array<double, 3> g{d0, d1, d2};
@@ -203,7 +211,6 @@ class EllipsoidalEstimator final : public Estimator {
       // point is (near) a vertex. Other triangles keep the uniform density.
       ts.use_tent = tent.width() > 1e-9 * tent.g2 && tent.g0 - r.min <= 0.1 * tent.width() &&
                     m_diameter[id] < 0.05 * r.min;
-      ts.beta = 1.0;
       if (ts.use_tent) {
         // How far 2|x - s| is from linear: its deficit at the edge midpoints (a convex function
         // lies below its chords), relative to the tent's width. The uniform share of the tau
@@ -222,8 +229,6 @@ class EllipsoidalEstimator final : public Estimator {
                      e20 = deficit(L2[2], d2, d0);
         ts.beta = std::clamp(4.0 * std::max({e01, e12, e20}) / tent.width(), 0.02, 1.0);
       }
-      ts.base_weight = m_area[id] * proxy(id, s, nw) * m_guide.weight(point, id);
-      for (int k = ts.k_first; k <= ts.k_last; ++k) ++sc.bin_cands[k - k0 + 1];
     }
     for (int k = 0; k < nb; ++k) sc.bin_cands[k + 1] += sc.bin_cands[k];
 
