@@ -170,8 +170,10 @@ bool draw_objects(Pcg32& rng, const ObjectPrior& p, const RenderConfig& base,
   for (long long k = 0; k < count; ++k) {
     const LibraryEntry& e = pick(rng, p.library);
     ObjectConfig o = e.shape;
-    if (o.shape == ShapeKind::Glyph)  // one of the entry's characters
-      o.text = std::string(1, o.text[std::min(o.text.size() - 1, std::size_t(rng.next_double() * double(o.text.size())))]);
+    if (o.shape == ShapeKind::Glyph) {  // one of the entry's characters, uniformly
+      const std::size_t n = o.text.size();
+      o.text = std::string(1, o.text[std::min(n - 1, std::size_t(rng.next_double() * double(n)))]);
+    }
     const double longest = std::max({e.box[0], e.box[1], e.box[2]});
     o.scale = uniform(rng, p.size) / longest;
     o.albedo = uniform(rng, p.albedo);
