@@ -15,14 +15,12 @@ bool sample_arcs(const EllipseSection& sec, double u, ArcSample* out) {
   for (; i + 1 < arcs.count && t >= arcs.arcs[i].length; ++i) t -= arcs.arcs[i].length;
   const Arc& arc = arcs.arcs[i];
   const double phi = arc.start + std::clamp(t, 0.0, arc.length);
-  // point(), measure() and speed() of the section, sharing one cos/sin pair.
-  const double cp = std::cos(phi), sp = std::sin(phi);
+  const double cp = std::cos(phi), sp = std::sin(phi);  // one pair for all three
   out->phi = phi;
-  out->x = sec.centre + (sec.m1 * cp) * sec.a1 + (sec.m2 * sp) * sec.a2;
+  out->x = sec.point(cp, sp);
   out->pdf_angle = 1.0 / total;
-  out->measure = std::max(0.0, 0.5 * (sec.g - sec.c * cp * cp - sec.bc * cp));
-  const double sx = sec.m1 * sp, sy = sec.m2 * cp;
-  out->speed = std::sqrt(sx * sx + sy * sy);
+  out->measure = sec.measure_cos(cp);
+  out->speed = sec.speed(cp, sp);
   return true;
 }
 

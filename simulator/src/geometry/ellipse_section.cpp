@@ -168,21 +168,16 @@ bool compute_section_excess(const SectionSetup& s, double delta, EllipseSection*
   return arcs.count > 0;
 }
 
-Vec3 EllipseSection::point(double phi) const {
-  return centre + (m1 * std::cos(phi)) * a1 + (m2 * std::sin(phi)) * a2;
-}
-
 Vec3 EllipseSection::tangent(double phi) const {
   return (-m1 * std::sin(phi)) * a1 + (m2 * std::cos(phi)) * a2;
 }
 
-double EllipseSection::speed(double phi) const {
-  const double x = m1 * std::sin(phi), y = m2 * std::cos(phi);
+double EllipseSection::speed(double cos_phi, double sin_phi) const {
+  const double x = m1 * sin_phi, y = m2 * cos_phi;
   return std::sqrt(x * x + y * y);
 }
 
-double EllipseSection::measure(double phi) const {
-  const double cp = std::cos(phi);
+double EllipseSection::measure_cos(double cp) const {
   return std::max(0.0, 0.5 * (g - c * cp * cp - bc * cp));
 }
 

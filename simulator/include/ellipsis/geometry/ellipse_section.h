@@ -21,6 +21,8 @@
 // one arc per edge; the arcs of the three edges are intersected (ArcSet).
 #pragma once
 
+#include <cmath>
+
 #include "ellipsis/geometry/arc_set.h"
 #include "ellipsis/geometry/path_length.h"
 #include "ellipsis/geometry/spheroid.h"
@@ -66,11 +68,17 @@ struct EllipseSection {
   double g = 0.0, c = 0.0, bc = 0.0;   // measure coefficients (G, C, B above)
   ArcSet arcs;
 
-  Vec3 point(double phi) const;
+  Vec3 point(double phi) const { return point(std::cos(phi), std::sin(phi)); }
   Vec3 tangent(double phi) const;  // dx / dphi
-  double speed(double phi) const;  // |dx / dphi| = dl / dphi
+  double speed(double phi) const { return speed(std::cos(phi), std::sin(phi)); }  // dl / dphi
   // Area per unit tau per unit phi: dA = measure(phi) dtau dphi. Never negative.
-  double measure(double phi) const;
+  double measure(double phi) const { return measure_cos(std::cos(phi)); }
+  // The same from cos(phi) and sin(phi), for callers that need several of them at one phi.
+  Vec3 point(double cos_phi, double sin_phi) const {
+    return centre + (m1 * cos_phi) * a1 + (m2 * sin_phi) * a2;
+  }
+  double speed(double cos_phi, double sin_phi) const;
+  double measure_cos(double cos_phi) const;
   // Integral of measure over [phi0, phi1] (closed form).
   double measure_integral(double phi0, double phi1) const;
   // d(area of the triangle with path length <= tau) / dtau: the measure integrated over arcs.
