@@ -44,7 +44,6 @@
 #include "ellipsis/geometry/arc_sampling.h"
 #include "ellipsis/geometry/bvh.h"
 #include "ellipsis/geometry/bvh_query.h"
-#include "ellipsis/geometry/closest_point.h"
 #include "ellipsis/geometry/ellipse_section.h"
 #include "ellipsis/render/estimator.h"
 #include "ellipsis/render/visibility_guide.h"
@@ -150,9 +149,10 @@ class EllipsoidalEstimator final : public Estimator {
     m_k = k * k / std::numbers::pi;
     m_visibility = choose_visibility(config);
     m_proportional = config.render.proportional_allocation;
-    // The guide is built from rays in every visibility mode, so the shortcuts of
-    // choose_visibility() change no random decision (tests compare them sample for sample).
-    if (m_visibility != VisibilityMode::None && config.render.guide_rays > 0)
+    // The guide is built from rays whenever occlusion is possible, also under the convex
+    // shortcut, so the shortcuts change no random decision (tests compare them sample for
+    // sample). A planar scene needs none: every centroid is visible, the weights would all be 1.
+    if (m_visibility != VisibilityMode::None && !coplanar_scene() && config.render.guide_rays > 0)
       m_guide = VisibilityGuide(rays, g, m_centroid, m_diameter, double(config.render.guide_rays));
   }
 
@@ -293,16 +293,20 @@ class EllipsoidalEstimator final : public Estimator {
   }
 
  private:
-  VisibilityMode choose_visibility(const RenderConfig& config) const {
-    if (!config.render.visibility) return VisibilityMode::None;
-    if (!config.render.visibility_shortcuts) return VisibilityMode::Rays;
-    // All triangles in one plane (relative tolerance of the scene's scale).
+  // All triangles in one plane (relative tolerance of the scene's scale).
+  bool coplanar_scene() const {
     const Vec3 n0 = m_normal.empty() ? Vec3::UnitZ() : m_normal[0];
     const double d0 = m_scene.triangle_count() ? n0.dot(m_scene.vertices[m_scene.faces[0][0]]) : 0;
     const double tol = 1e-9 * m_scene.scale();
-    bool coplanar = true;
-    for (const Vec3& v : m_scene.vertices) coplanar = coplanar && std::abs(n0.dot(v) - d0) <= tol;
-    if (coplanar) return VisibilityMode::Coplanar;
+    for (const Vec3& v : m_scene.vertices)
+      if (std::abs(n0.dot(v) - d0) > tol) return false;
+    return true;
+  }
+
+  VisibilityMode choose_visibility(const RenderConfig& config) const {
+    if (!config.render.visibility) return VisibilityMode::None;
+    if (!config.render.visibility_shortcuts) return VisibilityMode::Rays;
+    if (coplanar_scene()) return VisibilityMode::Coplanar;
     if (config.objects.size() == 1 &&
         (config.objects[0].shape == ShapeKind::Box || config.objects[0].shape == ShapeKind::Sphere))
       return VisibilityMode::ConvexFacing;
