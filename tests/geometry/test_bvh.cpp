@@ -1,6 +1,8 @@
 // The culling BVH: structure invariants and query == brute force on random scenes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <random>
 
 #include "ellipsis/geometry/bvh_query.h"
@@ -61,7 +63,8 @@ TEST(Bvh, TreeCoversEveryTriangleOnce) {
 TEST(Bvh, QueryEqualsBruteForceOnRandomScenes) {
   std::mt19937_64 rng(41);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<uint32_t> got, want;
+  std::vector<uint32_t> got, want, ids;
+  std::vector<PathLengthRange> ranges;
   for (int kind = 0; kind < 3; ++kind) {
     const auto tris = random_scene(rng, 8000, kind);
     const PathLengthBvh bvh(tris);
@@ -78,6 +81,16 @@ TEST(Bvh, QueryEqualsBruteForceOnRandomScenes) {
         query.query(t0, t1, &got);
         brute_force_path_length_query(tris, f1, f2, t0, t1, query.margin(), &want);
         ASSERT_EQ(got, want) << "kind " << kind << " p " << p << " b " << b;
+        // The unsorted form: the same set, each id with its exact range.
+        query.query(t0, t1, &ids, &ranges);
+        ASSERT_EQ(ids.size(), ranges.size());
+        for (std::size_t i = 0; i < ids.size(); ++i) {
+          const PathLengthRange r = query.triangle_range(ids[i]);
+          ASSERT_EQ(ranges[i].min, r.min);
+          ASSERT_EQ(ranges[i].max, r.max);
+        }
+        std::sort(ids.begin(), ids.end());
+        ASSERT_EQ(ids, want) << "kind " << kind << " p " << p << " b " << b;
       }
     }
   }

@@ -45,7 +45,8 @@ BinStats replicate(RenderConfig c, int seeds, int point = 0) {
   BinStats out{std::vector<double>(bins), std::vector<double>(bins)};
   for (int k = 0; k < bins; ++k) {
     out.mean[k] = s1[k] / seeds;
-    const double var = std::max(0.0, (s2[k] / seeds - out.mean[k] * out.mean[k]) * seeds / (seeds - 1));
+    const double var =
+        std::max(0.0, (s2[k] / seeds - out.mean[k] * out.mean[k]) * seeds / (seeds - 1));
     out.se[k] = std::sqrt(var / seeds);
   }
   return out;
@@ -67,7 +68,8 @@ double compare(const BinStats& got, const std::vector<double>& ref, const std::s
     // 2.5e-3 per render).
     const double tol = zmax * got.se[k] + 5e-4 * ref[k] + 1e-6 * peak;
     EXPECT_LE(std::abs(got.mean[k] - ref[k]), tol)
-        << what << " bin " << k << ": got " << got.mean[k] << " ref " << ref[k] << " se " << got.se[k];
+        << what << " bin " << k << ": got " << got.mean[k] << " ref " << ref[k] << " se "
+        << got.se[k];
     e2 += (got.mean[k] - ref[k]) * (got.mean[k] - ref[k]);
     r2 += ref[k] * ref[k];
   }
@@ -75,15 +77,36 @@ double compare(const BinStats& got, const std::vector<double>& ref, const std::s
   return std::sqrt(e2 / r2);
 }
 
+// Two independent estimators of the same bins agree: |z| < 5 per bin (bins where both have
+// zero spread must be equal) and a mean z^2 below 3 over the bins with spread.
+void expect_same_mean(const BinStats& a, const BinStats& b, const std::string& what) {
+  double chi2 = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < a.mean.size(); ++k) {
+    const double se = std::sqrt(a.se[k] * a.se[k] + b.se[k] * b.se[k]);
+    if (!(se > 0)) {
+      EXPECT_EQ(a.mean[k], b.mean[k]) << what << " bin " << k;
+      continue;
+    }
+    const double z = (a.mean[k] - b.mean[k]) / se;
+    EXPECT_LT(std::abs(z), 5.0) << what << " bin " << k << ": " << a.mean[k] << " vs " << b.mean[k];
+    chi2 += z * z;
+    ++n;
+  }
+  ASSERT_GT(n, 10) << what;
+  EXPECT_LT(chi2 / n, 3.0) << what;
+}
+
 std::string quad_scene(const V3& p, const std::array<double, 3>& rot, double w, double h,
                        double albedo, const std::string& time, long long samples) {
   char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "scene: {objects: [{shape: quad, size: [%.17g, %.17g], position: [%.17g, %.17g, %.17g],"
-                " rotation: [%.17g, %.17g, %.17g], albedo: %.17g}]}\n"
-                "capture: {grid: [1, 1], extent: [0.01, 0.01]}\n"
-                "time: %s\nrender: {method: ellipsoidal, samples: %lld}\nground_truth: {enabled: false}\n",
-                w, h, p.x(), p.y(), p.z(), rot[0], rot[1], rot[2], albedo, time.c_str(), samples);
+  std::snprintf(
+      buf, sizeof buf,
+      "scene: {objects: [{shape: quad, size: [%.17g, %.17g], position: [%.17g, %.17g, %.17g],"
+      " rotation: [%.17g, %.17g, %.17g], albedo: %.17g}]}\n"
+      "capture: {grid: [1, 1], extent: [0.01, 0.01]}\n"
+      "time: %s\nrender: {method: ellipsoidal, samples: %lld}\nground_truth: {enabled: false}\n",
+      w, h, p.x(), p.y(), p.z(), rot[0], rot[1], rot[2], albedo, time.c_str(), samples);
   return buf;
 }
 
@@ -113,8 +136,8 @@ TEST(Ellipsoidal, FinitePatchesAgainstQuadrature) {
   std::vector<PatchCase> cases;
   for (double depth : {0.3, 0.7, 1.5})
     for (double tilt : {0.0, 45.0, 80.0}) cases.push_back({depth, tilt, V3(0.12, -0.07, 0)});
-  cases.push_back({0.5, 30.0, V3(0.0, 0.0, 0)});   // scan point under the centre
-  cases.push_back({0.5, 0.0, V3(0.6, 0.4, 0)});    // patch far off-axis
+  cases.push_back({0.5, 30.0, V3(0.0, 0.0, 0)});  // scan point under the centre
+  cases.push_back({0.5, 0.0, V3(0.6, 0.4, 0)});   // patch far off-axis
   for (const PatchCase& pc : cases) {
     const V3 pos = pc.offset + V3(0, 0, pc.depth);
     const std::array<double, 3> rot{pc.tilt, 0, 0};
@@ -125,8 +148,10 @@ TEST(Ellipsoidal, FinitePatchesAgainstQuadrature) {
     const RenderConfig c = parse(quad_scene(pos, rot, 0.3, 0.3, 0.7, time, 48));
     const BinStats got = replicate(c, 32);
     test::PatchReference ref_int{1.0, 0.7, 8192};
-    const auto ref = ref_int.bins(V3(0, 0, 0), test::quad_corners(pos, rot, 0.3, 0.3), {}, t0, dt, 160);
-    const std::string what = "patch depth " + std::to_string(pc.depth) + " tilt " + std::to_string(pc.tilt);
+    const auto ref =
+        ref_int.bins(V3(0, 0, 0), test::quad_corners(pos, rot, 0.3, 0.3), {}, t0, dt, 160);
+    const std::string what =
+        "patch depth " + std::to_string(pc.depth) + " tilt " + std::to_string(pc.tilt);
     const double rel = compare(got, ref, what);
     EXPECT_LT(rel, 0.01) << what;
     std::printf("%s: relative L2 %.4f\n", what.c_str(), rel);
@@ -161,43 +186,27 @@ TEST(Ellipsoidal, OcclusionRemovesTheShadow) {
   EXPECT_LT(got.mean[110], 0.7 * unshadowed[110]);
 }
 
-TEST(Ellipsoidal, AgreesWithPathtraceOnTheBunny) {
-  const std::string base = std::string(
-      "scene: {objects: [{shape: mesh, mesh: configs/meshes/bunny.obj, position: [0, 0, 0.7],"
-      " rotation: [0, 180, 0], scale: 0.052}]}\n"
-      "capture: {grid: [2, 2], extent: [0.6, 0.6]}\n"
-      "time: {bins: 40, bin_width: 0.04, start: 0.9}\nground_truth: {enabled: false}\n");
-  RenderConfig e = parse(base + "render: {method: ellipsoidal, samples: 32}\n", ELLIPSIS_SOURCE_DIR);
-  RenderConfig p = parse(base + "render: {method: pathtrace, samples: 200000}\n", ELLIPSIS_SOURCE_DIR);
-  for (int point = 0; point < 4; point += 3) {
-    const BinStats a = replicate(e, 16, point), b = replicate(p, 8, point);
-    double chi2 = 0;
-    int n = 0;
-    for (int k = 0; k < 40; ++k) {
-      const double se = std::sqrt(a.se[k] * a.se[k] + b.se[k] * b.se[k]);
-      if (!(se > 0)) {
-        EXPECT_EQ(a.mean[k], b.mean[k]) << k;
-        continue;
-      }
-      const double z = (a.mean[k] - b.mean[k]) / se;
-      EXPECT_LT(std::abs(z), 5.0) << "point " << point << " bin " << k << " " << a.mean[k] << " vs " << b.mean[k];
-      chi2 += z * z;
-      ++n;
-    }
-    ASSERT_GT(n, 10);
-    EXPECT_LT(chi2 / n, 3.0) << "point " << point;
-  }
-}
-
-// The bunny at low resolution (occlusion everywhere), for the sampling-strategy tests below.
+// The bunny at low resolution (occlusion everywhere), `grid`^2 points over 0.6 m, `bins` bins
+// over [0.9, 2.5) m, with the given render keys.
 std::string low_res_bunny(int grid, const std::string& render_keys, int bins = 40) {
   char time[96];
-  std::snprintf(time, sizeof time, "time: {bins: %d, bin_width: %.17g, start: 0.9}\n", bins, 1.6 / bins);
+  std::snprintf(time, sizeof time, "time: {bins: %d, bin_width: %.17g, start: 0.9}\n", bins,
+                1.6 / bins);
   return "scene: {objects: [{shape: mesh, mesh: configs/meshes/bunny.obj, position: [0, 0, 0.7],"
          " rotation: [0, 180, 0], scale: 0.052}]}\n"
-         "capture: {grid: [" + std::to_string(grid) + ", " + std::to_string(grid) + "], extent: [0.6, 0.6]}\n" +
-         time + "ground_truth: {enabled: false}\n"
-         "render: {method: ellipsoidal, " + render_keys + "}\n";
+         "capture: {grid: [" +
+         std::to_string(grid) + ", " + std::to_string(grid) + "], extent: [0.6, 0.6]}\n" + time +
+         "ground_truth: {enabled: false}\nrender: {" + render_keys + "}\n";
+}
+
+TEST(Ellipsoidal, AgreesWithPathtraceOnTheBunny) {
+  RenderConfig e = parse(low_res_bunny(2, "method: ellipsoidal, samples: 32"), ELLIPSIS_SOURCE_DIR);
+  RenderConfig p =
+      parse(low_res_bunny(2, "method: pathtrace, samples: 200000"), ELLIPSIS_SOURCE_DIR);
+  for (int point = 0; point < 4; point += 3) {
+    const BinStats a = replicate(e, 16, point), b = replicate(p, 8, point);
+    expect_same_mean(a, b, "point " + std::to_string(point));
+  }
 }
 
 TEST(Ellipsoidal, AllocationAndVisibilityGuideKeepTheMean) {
@@ -205,27 +214,15 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideKeepTheMean) {
   // same as with uniform allocation and no guide. guide_rays = 16 x the triangle count on a
   // 6 x 6 grid gives anchors at stride 2, so points 1 and 3 of each row use interpolated bits.
   const long long rays = 16 * 3674;
-  const RenderConfig guided = parse(low_res_bunny(6, "samples: 16, guide_rays: " + std::to_string(rays)),
-                                    ELLIPSIS_SOURCE_DIR);
-  const RenderConfig plain = parse(low_res_bunny(6, "samples: 16, allocation: uniform, guide_rays: 0"),
-                                   ELLIPSIS_SOURCE_DIR);
+  const RenderConfig guided = parse(
+      low_res_bunny(6, "method: ellipsoidal, samples: 16, guide_rays: " + std::to_string(rays)),
+      ELLIPSIS_SOURCE_DIR);
+  const RenderConfig plain = parse(
+      low_res_bunny(6, "method: ellipsoidal, samples: 16, allocation: uniform, guide_rays: 0"),
+      ELLIPSIS_SOURCE_DIR);
   for (int point : {0, 7, 21}) {  // (0, 0) an anchor; (1, 1) and (3, 3) interpolated
     const BinStats a = replicate(guided, 12, point), b = replicate(plain, 12, point);
-    double chi2 = 0;
-    int n = 0;
-    for (int k = 0; k < 40; ++k) {
-      const double se = std::sqrt(a.se[k] * a.se[k] + b.se[k] * b.se[k]);
-      if (!(se > 0)) {
-        EXPECT_EQ(a.mean[k], b.mean[k]) << k;
-        continue;
-      }
-      const double z = (a.mean[k] - b.mean[k]) / se;
-      EXPECT_LT(std::abs(z), 5.0) << "point " << point << " bin " << k;
-      chi2 += z * z;
-      ++n;
-    }
-    ASSERT_GT(n, 10);
-    EXPECT_LT(chi2 / n, 3.0) << "point " << point;
+    expect_same_mean(a, b, "point " + std::to_string(point));
   }
 }
 
@@ -246,12 +243,16 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
     }
     return std::sqrt(d2 / 2 / m2);
   };
-  auto config = [](const std::string& keys) { return parse(low_res_bunny(16, "samples: 8" + keys, 320), ELLIPSIS_SOURCE_DIR); };
+  auto config = [](const std::string& keys) {
+    return parse(low_res_bunny(16, "method: ellipsoidal, samples: 8" + keys, 320),
+                 ELLIPSIS_SOURCE_DIR);
+  };
   const double plain = error(config(", allocation: uniform, guide_rays: 0"));
   const double guide = error(config(", allocation: uniform"));
   const double prop = error(config(", guide_rays: 0"));
   const double both = error(config(""));
-  std::printf("seed-pair error: plain %.4f, guide %.4f, proportional %.4f, both %.4f\n", plain, guide, prop, both);
+  std::printf("seed-pair error: plain %.4f, guide %.4f, proportional %.4f, both %.4f\n", plain,
+              guide, prop, both);
   EXPECT_LT(guide, 0.92 * plain);
   EXPECT_LT(prop, 0.8 * plain);
   EXPECT_LT(both, 0.9 * prop);
@@ -270,19 +271,21 @@ TEST(EllipsoidalHardCases, PatchPlaneThroughTheScanPointsNormalLine) {
   }
   // Nearly grazing (1 mm off the normal line): against the reference.
   const V3 pos(0.001, 0, 0.5);
-  const RenderConfig c2 = parse(quad_scene(pos, {0, 90, 0}, 0.4, 0.4, 0.8,
-                                           "{bins: 100, bin_width: 0.01, start: 0.5}", 48));
+  const RenderConfig c2 = parse(
+      quad_scene(pos, {0, 90, 0}, 0.4, 0.4, 0.8, "{bins: 100, bin_width: 0.01, start: 0.5}", 48));
   test::PatchReference ref_int{1.0, 0.8, 8192};
-  const auto ref = ref_int.bins(V3::Zero(), test::quad_corners(pos, {0, 90, 0}, 0.4, 0.4), {}, 0.5, 0.01, 100);
+  const auto ref =
+      ref_int.bins(V3::Zero(), test::quad_corners(pos, {0, 90, 0}, 0.4, 0.4), {}, 0.5, 0.01, 100);
   EXPECT_LT(compare(replicate(c2, 32), ref, "near grazing"), 0.02);
 }
 
 TEST(EllipsoidalHardCases, ScanPointUnderAPatchEdge) {
   const V3 pos(0.2, 0.0, 0.5);  // edge x = 0 right above s
-  const RenderConfig c = parse(quad_scene(pos, {0, 0, 0}, 0.4, 0.4, 0.8,
-                                          "{bins: 80, bin_width: 0.005, start: 0.98}", 48));
+  const RenderConfig c = parse(
+      quad_scene(pos, {0, 0, 0}, 0.4, 0.4, 0.8, "{bins: 80, bin_width: 0.005, start: 0.98}", 48));
   test::PatchReference ref_int{1.0, 0.8, 8192};
-  const auto ref = ref_int.bins(V3::Zero(), test::quad_corners(pos, {0, 0, 0}, 0.4, 0.4), {}, 0.98, 0.005, 80);
+  const auto ref =
+      ref_int.bins(V3::Zero(), test::quad_corners(pos, {0, 0, 0}, 0.4, 0.4), {}, 0.98, 0.005, 80);
   EXPECT_LT(compare(replicate(c, 32), ref, "under edge"), 0.01);
 }
 
@@ -292,7 +295,8 @@ TEST(EllipsoidalHardCases, TinyFarPatch) {
   const RenderConfig c = parse(quad_scene(pos, {20, 10, 0}, 0.001, 0.001, 0.8,
                                           "{bins: 10, bin_width: 0.01, start: 3.96}", 64));
   test::PatchReference ref_int{1.0, 0.8, 4096};
-  const auto ref = ref_int.bins(V3::Zero(), test::quad_corners(pos, {20, 10, 0}, 0.001, 0.001), {}, 3.96, 0.01, 10);
+  const auto ref = ref_int.bins(V3::Zero(), test::quad_corners(pos, {20, 10, 0}, 0.001, 0.001), {},
+                                3.96, 0.01, 10);
   EXPECT_LT(compare(replicate(c, 16), ref, "tiny far"), 0.01);
 }
 
@@ -312,17 +316,21 @@ TEST(EllipsoidalHardCases, HugeNearPatch) {
 
 TEST(EllipsoidalHardCases, MeshWithSliversEqualsTheSquare) {
   // A 0.3 m square split into four triangles, one a sliver of aspect ~1e-6.
-  const auto dir = std::filesystem::temp_directory_path() / ("ellipsis_sliver" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("ellipsis_sliver" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "sliver.obj") << "v 0 0 0\nv 0.3 0 0\nv 0.3 0.3 0\nv 0 0.3 0\nv 0.15 3e-7 0\n"
                                        "f 1 2 5\nf 1 5 4\nf 5 2 3\nf 5 3 4\n";
   const std::string time = "{bins: 80, bin_width: 0.005, start: 0.98}";
   const RenderConfig c = parse(
       "scene: {objects: [{shape: mesh, mesh: sliver.obj, position: [0.05, 0.02, 0.5]}]}\n"
-      "capture: {grid: [1, 1], extent: [0.01, 0.01]}\ntime: " + time +
-      "\nrender: {method: ellipsoidal, samples: 48}\nground_truth: {enabled: false}\n", dir);
+      "capture: {grid: [1, 1], extent: [0.01, 0.01]}\ntime: " +
+          time + "\nrender: {method: ellipsoidal, samples: 48}\nground_truth: {enabled: false}\n",
+      dir);
   test::PatchReference ref_int{1.0, 0.8, 8192};
-  const auto ref = ref_int.bins(V3::Zero(), test::quad_corners(V3(0.05, 0.02, 0.5), {0, 0, 0}, 0.3, 0.3), {}, 0.98, 0.005, 80);
+  const auto ref =
+      ref_int.bins(V3::Zero(), test::quad_corners(V3(0.05, 0.02, 0.5), {0, 0, 0}, 0.3, 0.3), {},
+                   0.98, 0.005, 80);
   EXPECT_LT(compare(replicate(c, 32), ref, "slivers"), 0.01);
   std::filesystem::remove_all(dir);
 }
@@ -347,14 +355,18 @@ TEST(Ellipsoidal, VisibilityShortcutsMatchRays) {
   for (const std::string& objects :
        {std::string("[{shape: quad, size: [0.3, 0.3], position: [0.1, 0, 0.6]}, "
                     "{shape: quad, size: [0.2, 0.4], position: [-0.3, 0.1, 0.6]}]"),
-        std::string("[{shape: box, size: [0.3, 0.2, 0.25], position: [0.1, 0, 0.6], rotation: [20, 30, 0]}]"),
+        std::string("[{shape: box, size: [0.3, 0.2, 0.25], position: [0.1, 0, 0.6], rotation: [20, "
+                    "30, 0]}]"),
         std::string("[{shape: sphere, size: 0.2, position: [0, 0.1, 0.5], tessellation: 2}]")}) {
-    const std::string scene = "scene: {objects: " + objects +
-                              "}\ncapture: {grid: [3, 3]}\ntime: {bins: 128, bin_width: 0.01, start: 0.6}\n"
-                              "ground_truth: {enabled: false}\n";
+    const std::string scene =
+        "scene: {objects: " + objects +
+        "}\ncapture: {grid: [3, 3]}\ntime: {bins: 128, bin_width: 0.01, start: 0.6}\n"
+        "ground_truth: {enabled: false}\n";
     const RenderConfig fast = parse(scene + "render: {method: ellipsoidal, samples: 32}\n");
-    const RenderConfig rays = parse(scene + "render: {method: ellipsoidal, samples: 32, visibility_shortcuts: false}\n");
-    const RenderConfig none = parse(scene + "render: {method: ellipsoidal, samples: 32, visibility: false}\n");
+    const RenderConfig rays =
+        parse(scene + "render: {method: ellipsoidal, samples: 32, visibility_shortcuts: false}\n");
+    const RenderConfig none =
+        parse(scene + "render: {method: ellipsoidal, samples: 32, visibility: false}\n");
     const auto a = render(fast, {}).capture.H, b = render(rays, {}).capture.H,
                n = render(none, {}).capture.H;
     double d2 = 0, r2 = 0, dn2 = 0;
