@@ -99,21 +99,19 @@ class AreaIntegrator {
 
   // Integral over [t0, t1] with breakpoints at every topology event of the clipped section:
   // the vertex values, the edge minima and the triangle minimum.
-  double integrate(const Foci& f, const Triangle& tri, const SectionSetup& s, double t0,
-                   double t1, double abs_tol) const {
+  double integrate(const Foci& f, const Triangle& tri, const SectionSetup& s, double t0, double t1,
+                   double abs_tol) const {
     const double th = 2.0 * f.h;
     // Full range requested: integrate over the exact excess range.
     const bool full = t0 <= s.range.min && t1 >= s.range.max;
-    std::array<double, 8> bp = {
-        s.range.min,
-        s.range.max,
-        f.path_length(tri.p0),
-        f.path_length(tri.p1),
-        f.path_length(tri.p2),
-        segment_path_length_min(f.f1, f.f2, tri.p0, tri.p1),
-        segment_path_length_min(f.f1, f.f2, tri.p1, tri.p2),
-        segment_path_length_min(f.f1, f.f2, tri.p2, tri.p0)};
-    for (double& b : bp) b -= th;
+    // Breakpoints in the excess form (Foci::excess), which keeps them exact for needles.
+    Vec3 em[3];
+    segment_path_length_min(f.f1, f.f2, tri.p0, tri.p1, &em[0]);
+    segment_path_length_min(f.f1, f.f2, tri.p1, tri.p2, &em[1]);
+    segment_path_length_min(f.f1, f.f2, tri.p2, tri.p0, &em[2]);
+    std::array<double, 8> bp = {s.excess_min,     s.excess_max,     f.excess(tri.p0),
+                                f.excess(tri.p1), f.excess(tri.p2), f.excess(em[0]),
+                                f.excess(em[1]),  f.excess(em[2])};
     std::sort(bp.begin(), bp.end());
     double total = 0.0;
     double lo = full ? s.excess_min : std::max(t0 - th, s.excess_min);
@@ -142,9 +140,7 @@ inline double disk_wedge_area(double ax, double ay, double bx, double by, double
   auto sector = [r](double px, double py, double qx, double qy) {
     return 0.5 * r * r * std::atan2(px * qy - py * qx, px * qx + py * qy);
   };
-  auto tri = [](double px, double py, double qx, double qy) {
-    return 0.5 * (px * qy - py * qx);
-  };
+  auto tri = [](double px, double py, double qx, double qy) { return 0.5 * (px * qy - py * qx); };
   const double dx = bx - ax, dy = by - ay;
   const double A = dx * dx + dy * dy, B = ax * dx + ay * dy, C = ax * ax + ay * ay - r * r;
   if (A == 0.0) return 0.0;

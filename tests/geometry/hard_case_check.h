@@ -29,7 +29,7 @@ inline double check_section_at(const Foci& f, const Triangle& tri, const Section
   EXPECT_TRUE(finite(smp.x) && std::isfinite(smp.weight()) && smp.weight() >= 0.0);
   EXPECT_NEAR(f.path_length(smp.x), tau, 1e-11 * scale);
   // Inside the triangle, to rounding of the scale (signed distances to the edge lines).
-  const Vec3 c = tri.stable_cross();
+  const Vec3 c = tri.accurate_cross();
   const double cn = c.norm();
   const Vec3* p[3] = {&tri.p0, &tri.p1, &tri.p2};
   for (int i = 0; i < 3; ++i) {

@@ -47,7 +47,8 @@ TEST(HardCase, Needle) {
   check_section_at(f, tri, st, tau, 0.3);
   check_configuration(f, tri);
   // A needle lying in the triangle's plane (the worst conditioned orientation).
-  const Triangle flat{f1 + Vec3(0.2, -0.5, 0.0), f2 + Vec3(0.3, 0.4, 0.0), f1 + Vec3(0.0, 0.6, 0.0)};
+  const Triangle flat{f1 + Vec3(0.2, -0.5, 0.0), f2 + Vec3(0.3, 0.4, 0.0),
+                      f1 + Vec3(0.0, 0.6, 0.0)};
   const Foci g(f1, f1 + Vec3(1.0, 0.05, 0.0));
   check_configuration(g, flat);
   const SectionSetup sg = prepare_section(g, flat);
@@ -116,9 +117,10 @@ TEST(HardCase, TriangleContainsFootPointOfFocus) {
 TEST(HardCase, FocusOnTriangle) {
   const Vec3 inside = kTri.at(0.3, 0.3);
   check_configuration(Foci(inside, Vec3(0.0, 0.0, 0.0)), kTri);
-  check_configuration(Foci(inside, inside), kTri);  // sphere centred on the face
+  check_configuration(Foci(inside, inside), kTri);                 // sphere centred on the face
   check_configuration(Foci(kTri.p1, Vec3(0.3, 0.2, -0.1)), kTri);  // on a vertex
-  check_configuration(Foci(0.5 * (kTri.p0 + kTri.p2), kTri.p1), kTri);  // on an edge, other on a vertex
+  check_configuration(Foci(0.5 * (kTri.p0 + kTri.p2), kTri.p1),
+                      kTri);  // on an edge, other on a vertex
   check_configuration(Foci(kTri.at(0.1, 0.2), kTri.at(0.6, 0.3)), kTri);  // both on the face
 }
 
@@ -130,6 +132,55 @@ TEST(HardCase, Sliver) {
   // Needle-like sliver (one vertex very close to the opposite edge's line, slightly off-plane).
   const Triangle needle{Vec3(0, 0, 1), Vec3(1, 0, 1), Vec3(0.5, 1e-6, 1.0 + 1e-7)};
   check_configuration(Foci(Vec3(0.5, 0.5, 0.0), Vec3(0.2, -0.3, 0.1)), needle);
+}
+
+// Configurations the 10^6-case fuzz found (its case numbers), which lost 1e-7 to 1e-3 of their
+// area before the plane normal was computed with compensated arithmetic and the excess range
+// without cancellation (README "Geometry kernel", precision). Each must now meet the area
+// identity to 1e-8.
+struct FuzzFound {
+  Triangle tri;
+  Foci foci;
+};
+
+TEST(HardCase, SliverLyingAlongTheFocalSegment) {
+  // The focal segment lies in the sliver's plane to within rounding and the sliver within the
+  // needle's width of it: 290296's whole excess range is [0, 1e-16] at h = 0.024 (lost 8.6e-4
+  // at the upper end), 413316 starts at 1.8e-16 (lost 3.5e-5 below it), 816376 at 2.5e-12
+  // (lost 1.8e-5).
+  const FuzzFound cases[] = {
+      // case 290296
+      {Triangle{Vec3(0.017133495375638665, -0.0052556028216607167, -0.0069139857567486369),
+                Vec3(-0.0095486766407715685, 0.011491488490473906, 0.011417214574130634),
+                Vec3(0.0092880161689669651, -0.00033138128018489932, -0.0015239797561207354)},
+       Foci(Vec3(0.019147651112312702, -0.0065197893669890986, -0.0082977522699701264),
+            Vec3(-0.015677217297216422, 0.015338072915286258, 0.015627647962882806))},
+      // case 413316
+      {Triangle{Vec3(0.0024992274414595271, -0.0028364160920050152, 0.003614954081194346),
+                Vec3(-0.0038048223991204943, -0.0026505437518253533, 0.0034577506344042833),
+                Vec3(-0.00078713993432074161, -0.0027395133868361571, 0.0035329962501966321)},
+       Foci(Vec3(0.0023527992324738206, -0.0028320998898878828, 0.0036113039010014459),
+            Vec3(-0.0047392724774868869, -0.0026229921155319583, 0.0034344486147281144))},
+      // case 816376
+      {Triangle{Vec3(29.755905243469918, 69.595441514375466, -0.84471394911570108),
+                Vec3(-0.95174266372025673, 48.455942945618787, -80.34045528224533),
+                Vec3(3.4775061885724234, 51.505447754961963, -68.873655025269571)},
+       Foci(Vec3(-4.0312963130197019, 46.336418153613245, -88.312262373374423),
+            Vec3(21.9725835913247, 64.237429342920208, -20.993994993010098))},
+  };
+  for (const FuzzFound& c : cases) check_configuration(c.foci, c.tri, 1e-8);
+}
+
+TEST(HardCase, CapSliverFarFromTheSphereCentre) {
+  // Fuzz case 427182: a sphere 23.6 m from a 31 m long sliver of aspect 3e-7. The naive cross
+  // product tilts its plane by 2e-11 rad, which moves the plane 3e-10 m at the sphere and the
+  // section's onset with it (lost 8e-8 of the area).
+  const Foci f(Vec3(-1.3696888079977323, 21.896938402975092, 6.6348621286052847),
+               Vec3(-1.3696888079977323, 21.896938402975092, 6.6348621286052847));
+  const Triangle tri{Vec3(-10.527598182864688, 15.815975617677411, -21.325420477346263),
+                     Vec3(5.7370625291198598, -2.6477799645353728, -1.7130873020186328),
+                     Vec3(-7.0765889436377263, 11.898352788958819, -17.164093765030739)};
+  check_configuration(f, tri, 1e-8);
 }
 
 TEST(HardCase, SceneScaleInvariance) {

@@ -11,18 +11,37 @@ namespace ellipsis {
 
 SectionSetup prepare_section(const Foci& foci, const Triangle& tri) {
   SectionSetup s;
-  // The confocal sphere (h = 0) has a closed-form exact range (closest point on the triangle).
-  s.range = foci.h == 0.0 ? sphere_path_length_range(foci.f1, tri)
-                          : path_length_range(foci.f1, foci.f2, tri);
-  const double two_h = 2.0 * foci.h;
-  s.excess_min = s.range.min - two_h;
-  // Within rounding of 0 (L evaluated at a point of the focal segment): the true minimum may be
-  // exactly 0, so take it (a lower bound never loses measure).
-  if (s.excess_min <= 16.0 * std::numeric_limits<double>::epsilon() * s.range.min) {
-    s.excess_min = 0.0;
+  // The exact range, and the same as excess path length from the cancellation-free
+  // Foci::excess: at the vertices for the max (L is convex), at the candidate minimisers for
+  // the min. The confocal sphere (h = 0) has a closed-form range (closest point on the
+  // triangle), and there the excess is L itself.
+  const Vec3 cr = tri.accurate_cross();
+  double emin, emax;
+  if (foci.h == 0.0) {
+    s.range = sphere_path_length_range(foci.f1, tri);
+    emin = s.range.min;
+    emax = s.range.max;
+  } else {
+    Vec3 m[5];
+    const int count = path_length_minimisers(foci.f1, foci.f2, tri, cr, m);
+    emax = std::max({foci.excess(tri.p0), foci.excess(tri.p1), foci.excess(tri.p2)});
+    emin = emax;
+    for (int i = 0; i < count; ++i) emin = std::min(emin, foci.excess(m[i]));
+    // L = 2h + excess: one rounding, and at least as accurate as summing the two distances.
+    s.range.min = 2.0 * foci.h + emin;
+    s.range.max = 2.0 * foci.h + emax;
   }
-  s.excess_max = std::max(0.0, s.range.max - two_h);
-  const Vec3 cr = tri.stable_cross();
+  // The excess window is widened by kRangeMargin ulp of the configuration's scale; that is
+  // what makes the early rejection in compute_section safe. The section is computed in a
+  // frame (plane normal, offsets, edge lines) that is the exact configuration moved by a few
+  // ulp of that scale, so the frame's own range can start or end a few ulp outside the exact
+  // one, and the measure in between would be lost (up to 1e-3 of the area on needles before
+  // this margin). Outside the frame's own range compute_section finds no arcs by itself, so
+  // the wider window costs nothing but a few calls.
+  const double margin =
+      kRangeMargin * std::numeric_limits<double>::epsilon() * (s.range.max + foci.centre.norm());
+  s.excess_min = std::max(0.0, emin - margin);
+  s.excess_max = emax + margin;
   const double cn = cr.norm();
   s.area = 0.5 * cn;
   // Numerically degenerate: an area below 1e-13 of the squared diameter is below the rounding of
@@ -76,8 +95,8 @@ SectionSetup prepare_section(const Foci& foci, const Triangle& tri) {
   }
   // Orientation in the frame is counter-clockwise by construction (a1 x a2 = n); recompute it
   // from the projected coordinates so that rounding on slivers can never flip the half-planes.
-  const double orient = (y[1][0] - y[0][0]) * (y[2][1] - y[0][1]) -
-                        (y[1][1] - y[0][1]) * (y[2][0] - y[0][0]);
+  const double orient =
+      (y[1][0] - y[0][0]) * (y[2][1] - y[0][1]) - (y[1][1] - y[0][1]) * (y[2][0] - y[0][0]);
   const double sign = orient < 0.0 ? -1.0 : 1.0;
   for (int i = 0; i < 3; ++i) {
     const int j = (i + 1) % 3;

@@ -61,26 +61,39 @@ bool inside_triangle(const Triangle& tri, const Vec3& c, const Vec3& x) {
 
 }  // namespace
 
-PathLengthRange path_length_range(const Vec3& f1, const Vec3& f2, const Triangle& tri) {
-  PathLengthRange r;
-  const double v0 = path_length(f1, f2, tri.p0);
-  const double v1 = path_length(f1, f2, tri.p1);
-  const double v2 = path_length(f1, f2, tri.p2);
-  r.max = std::max({v0, v1, v2});
-  double mn = std::min({segment_path_length_min(f1, f2, tri.p0, tri.p1),
-                        segment_path_length_min(f1, f2, tri.p1, tri.p2),
-                        segment_path_length_min(f1, f2, tri.p2, tri.p0)});
-  const Vec3 c = tri.stable_cross();
+int path_length_minimisers(const Vec3& f1, const Vec3& f2, const Triangle& tri, Vec3 out[5]) {
+  return path_length_minimisers(f1, f2, tri, tri.accurate_cross(), out);
+}
+
+int path_length_minimisers(const Vec3& f1, const Vec3& f2, const Triangle& tri, const Vec3& c,
+                           Vec3 out[5]) {
+  segment_path_length_min(f1, f2, tri.p0, tri.p1, &out[0]);
+  segment_path_length_min(f1, f2, tri.p1, tri.p2, &out[1]);
+  segment_path_length_min(f1, f2, tri.p2, tri.p0, &out[2]);
+  int count = 3;
   const double cn = c.norm();
   if (cn > 0.0) {
     const Vec3 n = c / cn;
     Vec3 x, alt;
     bool has_alt = false;
     plane_minimiser(f1, f2, tri.p0, n, &x, &alt, &has_alt);
-    if (inside_triangle(tri, c, x)) mn = std::min(mn, path_length(f1, f2, x));
-    if (has_alt && inside_triangle(tri, c, alt)) mn = std::min(mn, path_length(f1, f2, alt));
+    if (inside_triangle(tri, c, x)) out[count++] = x;
+    if (has_alt && inside_triangle(tri, c, alt)) out[count++] = alt;
   }
-  r.min = std::min(mn, r.max);
+  return count;
+}
+
+PathLengthRange path_length_range(const Vec3& f1, const Vec3& f2, const Triangle& tri) {
+  PathLengthRange r;
+  const double v0 = path_length(f1, f2, tri.p0);
+  const double v1 = path_length(f1, f2, tri.p1);
+  const double v2 = path_length(f1, f2, tri.p2);
+  r.max = std::max({v0, v1, v2});
+  Vec3 x[5];
+  const int count = path_length_minimisers(f1, f2, tri, x);
+  double mn = r.max;
+  for (int i = 0; i < count; ++i) mn = std::min(mn, path_length(f1, f2, x[i]));
+  r.min = mn;
   return r;
 }
 

@@ -30,6 +30,10 @@
 
 namespace ellipsis {
 
+// The widening of SectionSetup's excess window, in ulp of the configuration's scale. The
+// fuzz (10^6 cases) finds no measure beyond 4 ulp; 64 leaves a margin for inputs it missed.
+inline constexpr double kRangeMargin = 64.0;
+
 // Everything about one (foci pair, triangle) that does not depend on tau. Build it once per
 // candidate triangle (e.g. per time bin), then call compute_section for every sampled tau.
 struct SectionSetup {
@@ -51,8 +55,10 @@ struct SectionSetup {
   bool sphere = false;
   double alpha[3] = {}, en_norm[3] = {};
   PathLengthRange range;   // exact path-length range over the triangle
-  // The same range as excess path length delta = tau - |f1 - f2| (>= 0), with the lower end
-  // rounded down to 0 when it is within rounding of 0 (the focal segment meets the triangle).
+  // The same range as excess path length delta = tau - |f1 - f2| (>= 0), computed without
+  // cancellation (Foci::excess) and widened on both sides by kRangeMargin ulp of the scale
+  // range.max + |centre| (clamped at 0 below): a window that contains every tau where the
+  // section can have measure. compute_section rejects outside it.
   double excess_min = 0.0, excess_max = 0.0;
   double area = 0.0;
 };

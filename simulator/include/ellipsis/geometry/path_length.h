@@ -28,6 +28,15 @@ inline double path_length(const Vec3& f1, const Vec3& f2, const Vec3& x) {
 double segment_path_length_min(const Vec3& f1, const Vec3& f2, const Vec3& p, const Vec3& q,
                                Vec3* argmin = nullptr);
 
+// The points of a triangle where L can take its minimum: the three edge minimisers, and the
+// plane minimiser(s) when they fall inside. Writes 3 to 5 points to out and returns the count;
+// min L over the triangle is min L over them (so the minimum can be evaluated in any form of
+// L, e.g. Foci::excess).
+int path_length_minimisers(const Vec3& f1, const Vec3& f2, const Triangle& tri, Vec3 out[5]);
+// The same with the triangle's accurate_cross() already at hand.
+int path_length_minimisers(const Vec3& f1, const Vec3& f2, const Triangle& tri, const Vec3& cross,
+                           Vec3 out[5]);
+
 // Exact range of L over a (closed) triangle, degenerate ones included.
 PathLengthRange path_length_range(const Vec3& f1, const Vec3& f2, const Triangle& tri);
 

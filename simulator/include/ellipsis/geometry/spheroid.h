@@ -30,6 +30,24 @@ struct Foci {
   }
   double min_tau() const { return 2.0 * h; }
   double path_length(const Vec3& x) const { return (x - f1).norm() + (x - f2).norm(); }
+  // The excess path length L(x) - 2h >= 0, without the cancellation of computing L first.
+  // With p = x - centre, z = p.axis and rho the distance from the focal axis,
+  //   r1 - (h + z) = rho^2 / (r1 + h + z)   and   r2 - (h - z) = rho^2 / (r2 + h - z),
+  // each used where its denominator cannot cancel (h + z >= 0, resp. h - z >= 0), and the two
+  // sum to L - 2h. Near the focal segment the error is about eps |p| rho / h instead of
+  // eps L (issue 3 item 7: a triangle within a needle's width of the segment has its whole
+  // excess range at ~1e-16 L, which L - 2h gets wrong by tens of percent).
+  double excess(const Vec3& x) const {
+    const double r1 = (x - f1).norm(), r2 = (x - f2).norm();
+    if (h == 0.0) return r1 + r2;
+    const Vec3 p = x - centre;
+    const double z = p.dot(axis);
+    const double rho2 = (p - z * axis).squaredNorm();
+    const double hp = h + z, hm = h - z;
+    const double t1 = hp >= 0.0 ? (r1 + hp > 0.0 ? rho2 / (r1 + hp) : 0.0) : r1 - hp;
+    const double t2 = hm >= 0.0 ? (r2 + hm > 0.0 ? rho2 / (r2 + hm) : 0.0) : r2 - hm;
+    return t1 + t2;
+  }
 };
 
 struct Spheroid {

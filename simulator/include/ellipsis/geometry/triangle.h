@@ -15,11 +15,15 @@ struct Triangle {
   Vec3 edge2() const { return p2 - p0; }
   // Unnormalised normal (p1 - p0) x (p2 - p0): its length is twice the area.
   Vec3 cross() const { return edge1().cross(edge2()); }
-  // The same vector computed from the two edges adjacent to the vertex opposite the longest
-  // edge: the most accurate choice for slivers (cancellation is smallest there).
-  Vec3 stable_cross() const;
-  double area() const { return 0.5 * cross().norm(); }
-  Vec3 normal() const;  // unit normal; (0,0,0) for a degenerate triangle
+  // The same vector to about 2 ulp per component, however thin the triangle: the edge vectors
+  // are kept exactly (two_diff) and each component is a compensated difference of products.
+  // cross() has an absolute error of about eps |e1| |e2|, so for a sliver of aspect r its
+  // direction is off by ~eps / r, which tilts the plane by that angle about p0 (issue 3 item 7:
+  // at r = 1e-7 and 30 m from the foci this moved the section by 1e-9 m and lost 1e-7 of the
+  // area). Costs ~4x cross(); the geometry kernel uses it once per (foci, triangle).
+  Vec3 accurate_cross() const;
+  double area() const { return 0.5 * accurate_cross().norm(); }
+  Vec3 normal() const;  // unit normal (from accurate_cross); (0,0,0) for a degenerate triangle
   Vec3 centroid() const { return (p0 + p1 + p2) / 3.0; }
   // Longest edge length: the triangle's own length scale.
   double diameter() const;
