@@ -168,9 +168,9 @@ TEST_P(FuzzShard, MillionRandomConfigurations) {
       double kappa = 0.0;
       const double tol = identity_tolerance(c.tri, s, &kappa);
       if (!(err <= tol)) ok = false, why = "area identity " + std::to_string(err);
-      if (err > 1e-8) ++above_1e8;
       worst = std::max(worst, err);
       if (err > 1e-8) {
+        ++above_1e8;
         worst_ratio = std::max(worst_ratio, err / (std::numeric_limits<double>::epsilon() * kappa));
       }
       if (err > 1e-6) ++above_1e6;

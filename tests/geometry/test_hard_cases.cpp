@@ -119,8 +119,8 @@ TEST(HardCase, FocusOnTriangle) {
   check_configuration(Foci(inside, Vec3(0.0, 0.0, 0.0)), kTri);
   check_configuration(Foci(inside, inside), kTri);                 // sphere centred on the face
   check_configuration(Foci(kTri.p1, Vec3(0.3, 0.2, -0.1)), kTri);  // on a vertex
-  check_configuration(Foci(0.5 * (kTri.p0 + kTri.p2), kTri.p1),
-                      kTri);  // on an edge, other on a vertex
+  // On an edge, the other on a vertex.
+  check_configuration(Foci(0.5 * (kTri.p0 + kTri.p2), kTri.p1), kTri);
   check_configuration(Foci(kTri.at(0.1, 0.2), kTri.at(0.6, 0.3)), kTri);  // both on the face
 }
 

@@ -36,7 +36,7 @@ struct Foci {
   // each used where its denominator cannot cancel (h + z >= 0, resp. h - z >= 0), and the two
   // sum to L - 2h. Near the focal segment the error is about eps |p| rho / h instead of
   // eps L (issue 3 item 7: a triangle within a needle's width of the segment has its whole
-  // excess range at ~1e-16 L, which L - 2h gets wrong by tens of percent).
+  // excess range at ~1e-16 L, which L - 2h gets wrong by ~10 %).
   double excess(const Vec3& x) const {
     const double r1 = (x - f1).norm(), r2 = (x - f2).norm();
     if (h == 0.0) return r1 + r2;

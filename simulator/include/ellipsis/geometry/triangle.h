@@ -19,8 +19,8 @@ struct Triangle {
   // are kept exactly (two_diff) and each component is a compensated difference of products.
   // cross() has an absolute error of about eps |e1| |e2|, so for a sliver of aspect r its
   // direction is off by ~eps / r, which tilts the plane by that angle about p0 (issue 3 item 7:
-  // at r = 1e-7 and 30 m from the foci this moved the section by 1e-9 m and lost 1e-7 of the
-  // area). Costs ~4x cross(); the geometry kernel uses it once per (foci, triangle).
+  // for a sliver of aspect 3e-7 it moved the plane 3e-10 m at a sphere centre 24 m away, and
+  // the section lost 8e-8 of the area). Used once per (foci, triangle) by prepare_section.
   Vec3 accurate_cross() const;
   double area() const { return 0.5 * accurate_cross().norm(); }
   Vec3 normal() const;  // unit normal (from accurate_cross); (0,0,0) for a degenerate triangle
