@@ -104,14 +104,17 @@ class AreaIntegrator {
     const double th = 2.0 * f.h;
     // Full range requested: integrate over the exact excess range.
     const bool full = t0 <= s.range.min && t1 >= s.range.max;
-    // Breakpoints in the excess form (Foci::excess), which keeps them exact for needles.
-    Vec3 em[3];
-    segment_path_length_min(f.f1, f.f2, tri.p0, tri.p1, &em[0]);
-    segment_path_length_min(f.f1, f.f2, tri.p1, tri.p2, &em[1]);
-    segment_path_length_min(f.f1, f.f2, tri.p2, tri.p0, &em[2]);
-    std::array<double, 8> bp = {s.excess_min,     s.excess_max,     f.excess(tri.p0),
-                                f.excess(tri.p1), f.excess(tri.p2), f.excess(em[0]),
-                                f.excess(em[1]),  f.excess(em[2])};
+    // Breakpoints in the excess form (Foci::excess), which keeps them exact for needles: the
+    // window ends, the vertex values and the values at the edge and plane minimisers.
+    Vec3 m[5];
+    const int count = path_length_minimisers(f.f1, f.f2, tri, m);
+    std::array<double, 10> bp;
+    bp.fill(s.excess_max);
+    bp[0] = s.excess_min;
+    bp[1] = f.excess(tri.p0);
+    bp[2] = f.excess(tri.p1);
+    bp[3] = f.excess(tri.p2);
+    for (int i = 0; i < count; ++i) bp[4 + i] = f.excess(m[i]);
     std::sort(bp.begin(), bp.end());
     double total = 0.0;
     double lo = full ? s.excess_min : std::max(t0 - th, s.excess_min);

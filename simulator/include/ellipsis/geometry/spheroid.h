@@ -38,8 +38,8 @@ struct Foci {
   // eps L (issue 3 item 7: a triangle within a needle's width of the segment has its whole
   // excess range at ~1e-16 L, which L - 2h gets wrong by ~10 %).
   double excess(const Vec3& x) const {
+    if (h == 0.0) return 2.0 * (x - f1).norm();  // the sphere: L itself
     const double r1 = (x - f1).norm(), r2 = (x - f2).norm();
-    if (h == 0.0) return r1 + r2;
     const Vec3 p = x - centre;
     const double z = p.dot(axis);
     const double rho2 = (p - z * axis).squaredNorm();
