@@ -110,6 +110,8 @@ bool same_side_of(const Vec3& n, const Vec3& x, const Vec3& a, const Vec3& b) {
   return n.dot(a - x) * n.dot(b - x) > 0;
 }
 
+constexpr int kFineOrder3 = 25;
+
 // Reference bin integrals of pair (l = s) for orders 3 and 4: cells of the quadrature grid are
 // binned by their path length (midpoint rule per bin).
 void reference(const Vec3& l, const std::vector<Patch>& patches, int n, double t0, double dt,
@@ -124,13 +126,23 @@ void reference(const Vec3& l, const std::vector<Patch>& patches, int n, double t
   order4.assign(bins, 0.0);
   std::vector<std::vector<Vec3>> pts;
   for (const Patch& p : patches) pts.push_back(patch_points(p, n));
+  // Order 3, a single-area integral, on a grid kFineOrder3 times finer: its midpoint binning
+  // error stays below the ellipsoidal estimator's small standard error.
+  const int n3 = kFineOrder3 * n;
+  const double cell3 = (kSide / n3) * (kSide / n3);
+  for (std::size_t i = 0; i < patches.size(); ++i)
+    for (const Vec3& a : patch_points(patches[i], n3)) {
+      const Vec3 la = a - l;
+      const double g_la =
+          std::max(0.0, nw.dot(la) / la.norm()) * cos_abs(patches[i].n, la) / la.squaredNorm();
+      const int k3 = bin(2 * la.norm());
+      if (k3 >= 0) order3[k3] += fw * fw * (patches[i].rho / pi) * g_la * g_la * cell3;
+    }
   for (std::size_t i = 0; i < patches.size(); ++i)
     for (const Vec3& a : pts[i]) {
       const Vec3 la = a - l;
       const double g_la =
           std::max(0.0, nw.dot(la) / la.norm()) * cos_abs(patches[i].n, la) / la.squaredNorm();
-      const int k3 = bin(2 * la.norm());
-      if (k3 >= 0) order3[k3] += fw * fw * (patches[i].rho / pi) * g_la * g_la * cell;
       for (std::size_t j = 0; j < patches.size(); ++j) {
         if (j == i) continue;
         for (const Vec3& b : pts[j]) {
@@ -191,8 +203,10 @@ void expect_matches(const std::vector<std::vector<double>>& mc,
               sum_ref, sum_mc / sum_ref, std::sqrt(var_total) / sum_ref);
 }
 
-TEST(Multibounce, TwoFacingPatchesOrderFourAgainstDoubleAreaQuadrature) {
-  const RenderConfig c = parse(kPatches);
+// Orders 3 and 4 of the render with `overrides` against the quadrature, and its order-3 part
+// against the max_bounces 3 render, number for number (same streams).
+void check_two_patches(const std::vector<std::string>& overrides) {
+  const RenderConfig c = parse(kPatches, overrides);
   ASSERT_EQ(c.render.min_order, 3);
   ASSERT_EQ(c.render.max_order, 4);
   const RenderResult r = render(c, {});
@@ -213,11 +227,22 @@ TEST(Multibounce, TwoFacingPatchesOrderFourAgainstDoubleAreaQuadrature) {
   expect_matches(mc3, ref3, "order 3");
   expect_matches(mc4, ref4, "order 4");
 
-  // The order-3 part is the max_bounces 3 render, number for number (same streams).
-  const RenderResult r3 = render(parse(kPatches, {"render.max_bounces=3"}), {});
+  std::vector<std::string> three = overrides;
+  three.push_back("render.max_bounces=3");
+  const RenderResult r3 = render(parse(kPatches, three), {});
   ASSERT_TRUE(r3.order_H.empty());
   for (std::size_t i = 0; i < r3.capture.H.size(); ++i)
     ASSERT_EQ(r.order_H[0][i], r3.capture.H[i]) << i;
+}
+
+TEST(Multibounce, TwoFacingPatchesOrderFourAgainstDoubleAreaQuadrature) {
+  check_two_patches({});
+}
+
+// The ellipsoidal estimator's prefix/suffix connections with their balance-heuristic weights
+// (render/ellipsoidal_paths.h): the same quadrature, per bin.
+TEST(Multibounce, TwoFacingPatchesEllipsoidalOrderFour) {
+  check_two_patches({"render.method=ellipsoidal", "render.samples=1500"});
 }
 
 // ---- corner: per-order sums, filters, threads ---------------------------------------------
@@ -358,8 +383,8 @@ TEST(Multibounce, OrderKeysParseWithDefaultsAndLocatedErrors) {
   EXPECT_NE(error_of({"render.max_bounces=4", "render.bounces=[3, 5]"}).find("exceed max_bounces"),
             std::string::npos);
   EXPECT_NE(error_of({"render.max_bounces=2"}).find("out of range [3, 16]"), std::string::npos);
-  EXPECT_NE(error_of({"render.max_bounces=4", "render.method=ellipsoidal"}).find("order 3 only"),
-            std::string::npos);
+  // Both estimators render any order.
+  EXPECT_EQ(error_of({"render.max_bounces=4", "render.method=ellipsoidal"}), "");
   EXPECT_NE(error_of({"render.max_bounces=4", "render.visibility=false"}).find("visibility"),
             std::string::npos);
   EXPECT_NE(error_of({"output.per_order=true"}).find("more than one rendered order"),

@@ -33,6 +33,7 @@
 
 #include "ellipsis/geometry/bvh.h"
 #include "ellipsis/render/ellipsoidal_connection.h"
+#include "ellipsis/render/ellipsoidal_paths.h"
 #include "ellipsis/render/estimator.h"
 #include "ellipsis/render/interreflection.h"
 #include "ellipsis/render/throughput.h"
@@ -59,6 +60,14 @@ struct Scratch {
 
 class EllipsoidalEstimator final : public Estimator {
  public:
+  explicit EllipsoidalEstimator(const EstimatorInputs& in)
+      : EllipsoidalEstimator(in.scene, in.rays, in.geometry, in.config) {
+    // Orders above 3 (render.max_bounces): render/ellipsoidal_paths.h; null with max_bounces 3.
+    m_paths = make_ellipsoidal_paths(in, m_mesh);
+    m_min_order = in.config.render.min_order;
+    m_orders = std::size_t(in.config.render.orders());
+  }
+
   EllipsoidalEstimator(const Scene& scene, const EmbreeScene& rays, const CaptureGeometry& g,
                        const RenderConfig& config)
       : m_scene(scene),
@@ -92,9 +101,15 @@ class EllipsoidalEstimator final : public Estimator {
 
   void render_block(const PairBlock& block, long long samples, const RandomStreams& streams,
                     double* rows) const override {
+    // Pair j's row holds its orders min..max (estimator.h); one order: the plain row.
+    const std::size_t stride = m_orders * std::size_t(m_geometry.bins);
     for (std::size_t j = 0; j < block.count; ++j) {
-      Pcg32 rng = streams.for_pair(block.first_pair + j);
-      render_pair(block.first_pair + j, samples, rng, rows + j * std::size_t(m_geometry.bins));
+      double* row = rows + j * stride;
+      if (m_min_order <= 3) {
+        Pcg32 rng = streams.for_pair(block.first_pair + j);
+        render_pair(block.first_pair + j, samples, rng, row);
+      }
+      if (m_paths) m_paths->render_pair(block.first_pair + j, samples, streams, row);
     }
   }
 
@@ -237,12 +252,15 @@ class EllipsoidalEstimator final : public Estimator {
   bool m_proportional = true;
   VisibilityGuide m_sensor_guide, m_laser_guide;  // the laser guide only for l != s
   VisibilityMode m_visibility = VisibilityMode::Rays;
+  std::unique_ptr<LongerPaths> m_paths;
+  int m_min_order = 3;
+  std::size_t m_orders = 1;
 };
 
 const EstimatorRegistrar registrar{
     "ellipsoidal", "ellipsoidal path connections: every sample lands exactly in its time bin",
     [](const EstimatorInputs& in) -> std::unique_ptr<Estimator> {
-      return std::make_unique<EllipsoidalEstimator>(in.scene, in.rays, in.geometry, in.config);
+      return std::make_unique<EllipsoidalEstimator>(in);
     }};
 
 }  // namespace

@@ -90,10 +90,6 @@ void parse_orders(const ConfigNode& render, RenderSettings& r) {
   }
   r.min_order = int(range[0]);
   r.max_order = int(range[1]);
-  if (r.max_order > 3 && r.method == RenderMethod::Ellipsoidal)
-    render.child(has_max ? "max_bounces" : "bounces")
-        .fail("the ellipsoidal estimator renders order 3 only; use render.method: pathtrace for "
-              "paths beyond three bounces");
   if (r.max_order > 3 && !r.visibility)
     render.child(has_max ? "max_bounces" : "bounces")
         .fail("paths beyond order 3 need render.visibility: true (without occlusion a ray has no "
