@@ -18,6 +18,7 @@ set(ELLIPSIS_SLOW_TESTS
     "SensorFit.*"                                      # per-scan-point fits (~5-10 s each)
     "CliSensor.*"                                      # spad renders and a fit via the CLI
     "Multibounce.TwoFacingPatches*"                    # order 4 against a quadrature (~3-8 s)
+    "EllipsoidalOrders.*Agrees*"                       # statistical: two estimators per order
     "ConvertPlotCommand.*"                            # convert, reconstruct, plot, video (~30 s)
     "Faults.*"                                         # kill -9 of render/reconstruct/bench (~40 s)
     "FullDisk.*"                                       # renders into a full tmpfs (~3 s)
