@@ -2,6 +2,8 @@
 // legs in the times) and files built by hand in both on-disk orientations.
 #include <gtest/gtest.h>
 
+#include <hdf5.h>
+
 #include <cstring>
 
 #include "ellipsis/core/error.h"
@@ -40,8 +42,93 @@ TEST_F(ZaragozaFileTest, RoundTripOfTimesWithLegsIsExact) {
   EXPECT_EQ(r.sensor_xyz, c.sensor_xyz);
 }
 
+// `data` as stored (float32, C order as h5py sees it) and its shape.
+std::vector<float> raw_data(const std::filesystem::path& path, std::vector<hsize_t>* dims) {
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t d = H5Dopen2(f, "data", H5P_DEFAULT);
+  const hid_t space = H5Dget_space(d);
+  dims->assign(std::size_t(H5Sget_simple_extent_ndims(space)), 0);
+  H5Sget_simple_extent_dims(space, dims->data(), nullptr);
+  std::size_t n = 1;
+  for (hsize_t v : *dims) n *= v;
+  std::vector<float> out(n);
+  H5Dread(d, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
+  H5Sclose(space);
+  H5Dclose(d);
+  H5Fclose(f);
+  return out;
+}
+
+// Per-order captures of orders 3..5 (values differing per order) and their sum as the header.
+CaptureOrders three_orders(Capture& c) {
+  CaptureOrders o;
+  o.first = 3;
+  for (int i = 0; i < 3; ++i) {
+    std::vector<float> h = c.H;
+    for (std::size_t j = 0; j < h.size(); ++j) h[j] *= float(1.0 / (1 << (2 * i))) * (1 + j % 3);
+    o.H.push_back(h);
+  }
+  for (std::size_t j = 0; j < c.H.size(); ++j) c.H[j] = o.H[0][j] + o.H[1][j] + o.H[2][j];
+  return o;
+}
+
 // One bounce slice per path order: slice k holds the paths with k hidden vertices (slice 0
 // empty, slice 1 = order 3, slice 2 = order 4); the reader sums the slices back to the total.
+TEST_F(ZaragozaFileTest, PerOrderSlicesOnTheBounceAxis) {
+  Capture c = test::make_capture(4, 3, 9);
+  c.t_accounts_first_and_last_bounces = true;  // no leg shifts: slices compare exactly
+  const CaptureOrders o = three_orders(c);
+  const auto path = dir() / "orders.hdf5";
+  write_zaragoza_capture(c, path, o);
+  std::vector<hsize_t> dims;
+  const std::vector<float> data = raw_data(path, &dims);
+  // (colours, T, bounces, Sy, Sx): four slices for orders up to 5.
+  ASSERT_EQ(dims, (std::vector<hsize_t>{1, 9, 4, 3, 4}));
+  for (int ix = 0; ix < 4; ++ix)
+    for (int iy = 0; iy < 3; ++iy)
+      for (int t = 0; t < 9; ++t) {
+        auto at = [&](int b) { return data[((std::size_t(t) * 4 + b) * 3 + iy) * 4 + ix]; };
+        const std::size_t h = std::size_t(c.point_index(ix, iy)) * 9 + t;
+        ASSERT_EQ(at(0), 0.0f);
+        for (int n = 3; n <= 5; ++n) ASSERT_EQ(at(n - 2), o.H[std::size_t(n - 3)][h]) << n;
+      }
+  const Capture r = read_capture(path);
+  for (std::size_t j = 0; j < c.H.size(); ++j) ASSERT_NEAR(r.H[j], c.H[j], 1e-6f * c.H[j]) << j;
+
+  // Exhaustive: six slices (tal's rule), orders in slices 1..3, the rest empty; with device legs
+  // every order gets its pair's shift, and the reader's sum keeps the total.
+  Capture e = test::make_mode_capture(CaptureMode::Exhaustive, 2, 2, 3, 2, 8);
+  const CaptureOrders oe = three_orders(e);
+  const auto epath = dir() / "orders7.hdf5";
+  write_zaragoza_capture(e, epath, oe);
+  const std::vector<float> edata = raw_data(epath, &dims);
+  ASSERT_EQ(dims.size(), 7u);
+  EXPECT_EQ(dims[2], 6u);
+  const std::size_t per_slice = std::size_t(dims[3] * dims[4] * dims[5] * dims[6]);
+  std::vector<double> slice_sum(6, 0.0);
+  for (std::size_t i = 0; i < edata.size(); ++i) slice_sum[(i / per_slice) % 6] += edata[i];
+  double want[3] = {0, 0, 0};
+  for (int i = 0; i < 3; ++i)
+    for (float v : oe.H[std::size_t(i)]) want[i] += v;
+  EXPECT_EQ(slice_sum[0], 0.0);
+  for (int n = 3; n <= 5; ++n) EXPECT_NEAR(slice_sum[std::size_t(n - 2)], want[n - 3], 1e-5 * want[n - 3]);
+  EXPECT_EQ(slice_sum[4], 0.0);
+  EXPECT_EQ(slice_sum[5], 0.0);
+  const Capture re = read_capture(epath);
+  double total = 0, total_read = 0;
+  for (float v : e.H) total += v;
+  for (float v : re.H) total_read += v;
+  EXPECT_NEAR(total_read, total, 1e-5 * total);
+
+  // Orders beyond the rank-7 layout's six slices, and a wrong size, are refused.
+  CaptureOrders high = oe;
+  high.first = 6;
+  EXPECT_THROW(write_zaragoza_capture(e, dir() / "high.hdf5", high), RuntimeError);
+  CaptureOrders bad = o;
+  bad.H[1].pop_back();
+  EXPECT_THROW(write_zaragoza_capture(c, dir() / "bad.hdf5", bad), RuntimeError);
+}
+
 TEST_F(ZaragozaFileTest, WriterAddsDeviceLegsPerPoint) {
   const Capture c = test::make_capture(5, 4, 12);
   const auto path = dir() / "z.hdf5";

@@ -374,8 +374,47 @@ constexpr std::size_t kChunkBytes = std::size_t(4) << 20;
 
 }  // namespace
 
-void write_zaragoza_capture(const Capture& c, const std::filesystem::path& path) {
+namespace {
+
+// The bounce slices to write and which array fills each (null: an empty slice): without
+// per-order data the capture alone, in slice 0 (confocal) or kCaptureSlice of six (rank 7).
+std::vector<const float*> bounce_slices(const Capture& c, const CaptureOrders& orders,
+                                        const std::filesystem::path& path) {
+  if (orders.empty()) {
+    std::vector<const float*> s(c.confocal() ? 1 : kBounceSlices, nullptr);
+    s[c.confocal() ? 0 : kCaptureSlice] = c.H.data();
+    return s;
+  }
+  const int last = orders.first + int(orders.H.size()) - 1;
+  if (orders.first < 3)
+    throw RuntimeError(fmt::format("{}: path orders start at 3, not {}", path.string(), orders.first));
+  if (!c.confocal() && last - 2 >= int(kBounceSlices))
+    throw RuntimeError(fmt::format(
+        "{}: the rank-7 Zaragoza layout holds orders up to {} ({} bounce slices, the length tal "
+        "recognises), not {}",
+        path.string(), kBounceSlices + 1, kBounceSlices, last));
+  std::vector<const float*> s(c.confocal() ? std::size_t(last - 1) : kBounceSlices, nullptr);
+  for (std::size_t i = 0; i < orders.H.size(); ++i) {
+    const std::vector<float>& h = orders.H[i];
+    if (h.size() != c.H.size())
+      throw RuntimeError(fmt::format("{}: order {} holds {} values, the capture {}", path.string(),
+                                     orders.first + int(i), h.size(), c.H.size()));
+    for (std::size_t j = 0; j < h.size(); ++j)
+      if (!std::isfinite(h[j]))
+        throw RuntimeError(fmt::format("{}: order {} holds a non-finite value at index {}",
+                                       path.string(), orders.first + int(i), j));
+    s[std::size_t(orders.first + int(i) - 2)] = h.data();
+  }
+  return s;
+}
+
+}  // namespace
+
+void write_zaragoza_capture(const Capture& c, const std::filesystem::path& path,
+                            const CaptureOrders& orders) {
   detail::check_capture_for_writing(c, path);
+  const std::vector<const float*> slices = bounce_slices(c, orders, path);
+  const hsize_t nslices = hsize_t(slices.size());
   const int nx = c.nx, ny = c.ny, lnx = c.laser_nx, lny = c.laser_ny;
   const std::size_t S = c.sensor_points();
   const LegShifts shifts = device_leg_shifts(c);
@@ -399,14 +438,20 @@ void write_zaragoza_capture(const Capture& c, const std::filesystem::path& path)
   {
     h5::Writer w(file);
     if (confocal) {
-      // data (colours = 1, T, bounces = 1, Sy, Sx): bin j of point (ix, iy) at
-      // (j * ny + iy) * nx + ix.
-      std::vector<float> data(std::size_t(bins) * S, 0.0f);
-      for (int ix = 0; ix < nx; ++ix)
-        for (int iy = 0; iy < ny; ++iy)
-          add_shifted(c.histogram(ix, iy), c.bins, shifts.shift[c.point_index(ix, iy)],
-                      &data[std::size_t(iy) * nx + ix], bins, (long long)(ny) * nx);
-      w.floats("data", {1, hsize_t(bins), 1, hsize_t(ny), hsize_t(nx)}, data.data());
+      // data (colours = 1, T, bounces B, Sy, Sx): bin j of slice b of point (ix, iy) at
+      // ((j * B + b) * ny + iy) * nx + ix.
+      std::vector<float> data(std::size_t(bins) * nslices * S, 0.0f);
+      for (hsize_t b = 0; b < nslices; ++b) {
+        if (!slices[b]) continue;
+        for (int ix = 0; ix < nx; ++ix)
+          for (int iy = 0; iy < ny; ++iy) {
+            const std::size_t p = c.point_index(ix, iy);
+            add_shifted(slices[b] + p * std::size_t(c.bins), c.bins, shifts.shift[p],
+                        &data[(b * ny + std::size_t(iy)) * nx + ix], bins,
+                        (long long)(nslices * ny * nx));
+          }
+      }
+      w.floats("data", {1, hsize_t(bins), nslices, hsize_t(ny), hsize_t(nx)}, data.data());
     } else {
       // data (colours = 1, T, bounces = 6, Sy, Sx, Ly, Lx), written one time bin at a time.
       const std::vector<hsize_t> dims = {1,           hsize_t(bins), kBounceSlices, hsize_t(ny),
@@ -416,16 +461,19 @@ void write_zaragoza_capture(const Capture& c, const std::filesystem::path& path)
       h5::Id data =
           w.create_floats("data", dims, {1, 1, 1, rows, hsize_t(nx), hsize_t(lny), hsize_t(lnx)});
       std::vector<float> slice(S * c.laser_points());
-      for (int j = 0; j < bins; ++j) {
-        for (std::size_t p = 0; p < c.pairs(); ++p) {
-          const std::size_t l = c.laser_of_pair(p), s = c.sensor_of_pair(p);
-          const std::size_t lx = l / lny, ly = l % lny, sx = s / ny, sy = s % ny;
-          slice[((sy * nx + sx) * lny + ly) * lnx + lx] =
-              shifts.at(c.pair_histogram(p), c.bins, p, j);
+      for (hsize_t b = 0; b < nslices; ++b) {
+        if (!slices[b]) continue;  // never written: zero, no space on disk
+        for (int j = 0; j < bins; ++j) {
+          for (std::size_t p = 0; p < c.pairs(); ++p) {
+            const std::size_t l = c.laser_of_pair(p), s = c.sensor_of_pair(p);
+            const std::size_t lx = l / lny, ly = l % lny, sx = s / ny, sy = s % ny;
+            slice[((sy * nx + sx) * lny + ly) * lnx + lx] =
+                shifts.at(slices[b] + p * std::size_t(c.bins), c.bins, p, j);
+          }
+          w.write_hyperslab(data, "data", {0, hsize_t(j), b, 0, 0, 0, 0},
+                            {1, 1, 1, hsize_t(ny), hsize_t(nx), hsize_t(lny), hsize_t(lnx)},
+                            slice.data());
         }
-        w.write_hyperslab(data, "data", {0, hsize_t(j), kCaptureSlice, 0, 0, 0, 0},
-                          {1, 1, 1, hsize_t(ny), hsize_t(nx), hsize_t(lny), hsize_t(lnx)},
-                          slice.data());
       }
     }
     w.scalar_double("deltaT", c.delta_t);
@@ -464,7 +512,7 @@ CaptureFormatInfo zaragoza_format_info() {
   f.read = [](const std::filesystem::path& p, const CaptureReadOptions&) {
     return read_zaragoza_capture(p);
   };
-  f.write = write_zaragoza_capture;
+  f.write = [](const Capture& c, const std::filesystem::path& p) { write_zaragoza_capture(c, p); };
   // Every mode: confocal and single as (T, Sx, Sy), exhaustive with its laser axes.
   f.unrepresentable = [](const Capture&) { return std::vector<std::string>{}; };
   f.changes = [](const Capture& c) {

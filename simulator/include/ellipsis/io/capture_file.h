@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "ellipsis/io/capture.h"
 
@@ -28,7 +29,20 @@ void write_tal_capture(const Capture& capture, const std::filesystem::path& path
 // float32, isConfocal 1; single and exhaustive data (1, T, 6, Sy, Sx, Ly, Lx), isConfocal 0,
 // the capture in bounce slice 1 (six slices: tal recognises the orientation by them); grids
 // (3, Y, X); a nominal hidden volume (unknown to us: a cube in front of the sensor grid).
-void write_zaragoza_capture(const Capture& capture, const std::filesystem::path& path);
+//
+// With per-order data (`orders` not empty, docs/path_orders.md) the bounce axis holds them as
+// the Zaragoza datasets do: slice k = the paths with k hidden-scene vertices, so order n goes to
+// slice n - 2, slice 0 (and every order not given) stays empty; `capture.H` is then only the
+// header's sum and is not written. Confocal data get max order - 1 slices; rank-7 data keep six
+// (tal's orientation rule), so they hold orders up to 7 (beyond: RuntimeError). Each order's
+// array has the layout and size of capture.H (else RuntimeError) and gets the same leg shifts.
+struct CaptureOrders {
+  int first = 3;                        // H[i] holds order first + i
+  std::vector<std::vector<float>> H;    // each in the layout of Capture::H
+  bool empty() const { return H.empty(); }
+};
+void write_zaragoza_capture(const Capture& capture, const std::filesystem::path& path,
+                            const CaptureOrders& orders = {});
 
 // Writes a Stanford-style .mat (rect_data, width, bin_resolution) for a confocal square grid on
 // the default wall whose times are wall-to-wall with t_start = 0 (used by tests; real ones come
