@@ -40,6 +40,7 @@ BenchRun run_rung(const BenchConfig& config, const BenchLadder& ladder, const Ru
   run.budget = rung.budget;
   run.repeats = config.bench.repeats;
   double e2 = 0;
+  std::vector<double> order_e2(ref.order_H.size(), 0.0);
   for (int r = 0; r < config.bench.repeats; ++r) {
     RenderConfig c = config.render;
     c.render.method = ladder.method;
@@ -58,6 +59,15 @@ BenchRun run_rung(const BenchConfig& config, const BenchLadder& ladder, const Ru
     const RenderResult res = render(c, opt);
     const ErrorMetrics m = compare_to_reference(res.capture.H, ref.H);
     e2 += m.rel_l2 * m.rel_l2;
+    // Every recorded order against its own reference (an order with no signal, e.g. where
+    // nothing interreflects, has no relative error: left at 0).
+    for (std::size_t o = 0; o < order_e2.size() && o < res.order_H.size(); ++o) {
+      bool any = false;
+      for (float v : ref.order_H[o]) any |= v != 0.0f;
+      if (!any) continue;
+      const double e = compare_to_reference(res.order_H[o], ref.order_H[o]).rel_l2;
+      order_e2[o] += e * e;
+    }
     run.max_bin += m.max_bin;
     run.rel_sum += m.rel_sum;
     run.seconds += res.stats.seconds_render;
@@ -70,6 +80,11 @@ BenchRun run_rung(const BenchConfig& config, const BenchLadder& ladder, const Ru
   run.rel_l2 = std::sqrt(e2 / n);
   run.rel_l2_corrected =
       std::sqrt(std::max(0.0, run.rel_l2 * run.rel_l2 - ref.rel_l2_error * ref.rel_l2_error));
+  for (std::size_t o = 0; o < order_e2.size(); ++o) {
+    const double e = std::sqrt(order_e2[o] / n), er = ref.order_rel_l2_error[o];
+    run.order_rel_l2.push_back(e);
+    run.order_rel_l2_corrected.push_back(std::sqrt(std::max(0.0, e * e - er * er)));
+  }
   run.max_bin /= n;
   run.rel_sum /= n;
   run.seconds /= n;
@@ -141,17 +156,23 @@ BenchReport run_speed_bench(const BenchConfig& config, const BenchOptions& optio
     for (std::size_t i = 0; i < rungs.size(); ++i) {
       const BenchRun run = run_rung(config, ladder, rungs[i], int(i), report.reference, options);
       report.threads = run.threads;
-      if (options.log)
+      if (options.log) {
+        std::string orders;
+        for (std::size_t o = 0; o < run.order_rel_l2.size(); ++o)
+          orders += fmt::format(", order {} {:.3e}", report.reference.first_order + int(o),
+                                run.order_rel_l2[o]);
         options.log(
             fmt::format("{:<11} {} {:>8g}: {:8.3f} s, {:>7} samples, rel L2 {:.3e}, "
-                        "max bin {:.3e}",
+                        "max bin {:.3e}{}",
                         to_string(run.method), to_string(run.kind), run.budget, run.seconds,
-                        run.samples, run.rel_l2, run.max_bin));
+                        run.samples, run.rel_l2, run.max_bin, orders));
+      }
       report.runs.push_back(run);
     }
   }
   report.reference.H.clear();
   report.reference.H.shrink_to_fit();
+  for (auto& h : report.reference.order_H) std::vector<float>().swap(h);
   report.machine = current_machine();
   report.total_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -29,7 +29,8 @@ namespace ellipsis {
 namespace {
 
 constexpr unsigned long long kSeedA = 0x5eed0000aULL, kSeedB = 0x5eed0000bULL;
-constexpr char kMagic[8] = {'E', 'L', 'L', 'R', 'E', 'F', '0', '1'};
+// 02: the per-order transients follow H (a count, the first order, then error and data each).
+constexpr char kMagic[8] = {'E', 'L', 'L', 'R', 'E', 'F', '0', '2'};
 
 std::string file_bytes(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -83,6 +84,18 @@ std::optional<BenchReference> load_cached(const std::filesystem::path& file,
   r.H.resize(n);
   if (!in.read(reinterpret_cast<char*>(r.H.data()), std::streamsize(n * sizeof(float))))
     return std::nullopt;
+  std::int32_t orders = 0, first = 0;
+  if (!get(in, orders) || !get(in, first) || orders < 0 || orders > 16) return std::nullopt;
+  r.first_order = first;
+  for (std::int32_t i = 0; i < orders; ++i) {
+    double e = 0;
+    if (!get(in, e)) return std::nullopt;
+    r.order_rel_l2_error.push_back(e);
+    r.order_H.emplace_back(n);
+    if (!in.read(reinterpret_cast<char*>(r.order_H.back().data()),
+                 std::streamsize(n * sizeof(float))))
+      return std::nullopt;
+  }
   r.from_cache = true;
   r.file = file;
   return r;
@@ -103,6 +116,13 @@ void store(const BenchReference& r, const std::string& identity,
     put(out, std::uint64_t(r.H.size()));
     out.write(reinterpret_cast<const char*>(r.H.data()),
               std::streamsize(r.H.size() * sizeof(float)));
+    put(out, std::int32_t(r.order_H.size()));
+    put(out, std::int32_t(r.first_order));
+    for (std::size_t i = 0; i < r.order_H.size(); ++i) {
+      put(out, r.order_rel_l2_error[i]);
+      out.write(reinterpret_cast<const char*>(r.order_H[i].data()),
+                std::streamsize(r.order_H[i].size() * sizeof(float)));
+    }
     out.close();
     if (!out) throw RuntimeError(fmt::format("cannot write reference cache '{}'", file.string()));
     af.commit();
@@ -189,6 +209,13 @@ BenchReference get_reference(const RenderConfig& render, RenderMethod method, lo
   r.H = std::move(a.capture.H);
   for (std::size_t i = 0; i < r.H.size(); ++i)
     r.H[i] = float(0.5 * (double(r.H[i]) + b.capture.H[i]));
+  r.first_order = a.first_order;
+  for (std::size_t o = 0; o < a.order_H.size(); ++o) {
+    r.order_rel_l2_error.push_back(half_difference_error(a.order_H[o], b.order_H[o]));
+    std::vector<float> h = std::move(a.order_H[o]);
+    for (std::size_t i = 0; i < h.size(); ++i) h[i] = float(0.5 * (double(h[i]) + b.order_H[o][i]));
+    r.order_H.push_back(std::move(h));
+  }
   if (!cache_dir.empty()) {
     store(r, identity, file);
     r.file = file;

@@ -65,17 +65,30 @@ bool fit_is_sane(const std::vector<BenchRun>& runs, RenderMethod m) {
   return n >= 3 && b < -0.1 && b > -2.0;
 }
 
+void error_tables(std::ostringstream& o, const BenchReport& report, const std::string& what);
+
 }  // namespace
 
 void write_results_csv(const BenchReport& report, const std::filesystem::path& path) {
   std::ostringstream out;
   out << "method,budget,seconds,samples,rel_l2_error,max_bin_error,budget_kind,repeats,"
-         "rel_l2_corrected,rel_sum_error,seconds_scene,threads,triangles,reference_error\n";
-  for (const auto& r : report.runs)
-    out << fmt::format("{},{:g},{:.6g},{},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6g},{},{},{:.6e}\n",
+         "rel_l2_corrected,rel_sum_error,seconds_scene,threads,triangles,reference_error";
+  // Per recorded order (more than one): its error and its reference's, columns at the end.
+  const std::size_t orders = report.reference.order_rel_l2_error.size();
+  for (std::size_t k = 0; k < orders; ++k)
+    out << fmt::format(",rel_l2_order{0},reference_error_order{0}",
+                       report.reference.first_order + int(k));
+  out << "\n";
+  for (const auto& r : report.runs) {
+    out << fmt::format("{},{:g},{:.6g},{},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6g},{},{},{:.6e}",
                        to_string(r.method), r.budget, r.seconds, r.samples, r.rel_l2, r.max_bin,
                        to_string(r.kind), r.repeats, r.rel_l2_corrected, r.rel_sum, r.seconds_scene,
                        r.threads, r.triangles, report.reference.rel_l2_error);
+    for (std::size_t k = 0; k < orders; ++k)
+      out << fmt::format(",{:.6e},{:.6e}", k < r.order_rel_l2.size() ? r.order_rel_l2[k] : 0.0,
+                         report.reference.order_rel_l2_error[k]);
+    out << "\n";
+  }
   write_text(path, out.str());
 }
 
@@ -104,7 +117,38 @@ void write_summary_md(const BenchReport& report, const std::filesystem::path& pa
        "repeats); the reference's own error adds in quadrature (`rel_l2_corrected` in "
        "results.csv removes it).\n\n";
 
-  o << "## Time to 1 % relative L2 error\n\n";
+  error_tables(o, report, "");
+  // Every recorded order on its own (render.bounces with more than one order): the same tables
+  // with each run's error of that order.
+  const std::size_t orders = report.reference.order_rel_l2_error.size();
+  for (std::size_t k = 0; k < orders; ++k) {
+    BenchReport view = report;
+    for (auto& r : view.runs) {
+      r.rel_l2 = k < r.order_rel_l2.size() ? r.order_rel_l2[k] : 0.0;
+      r.rel_l2_corrected = k < r.order_rel_l2_corrected.size() ? r.order_rel_l2_corrected[k] : 0.0;
+    }
+    const int n = report.reference.first_order + int(k);
+    o << fmt::format("# Order {} (reference error {:.2e})\n\n", n,
+                     report.reference.order_rel_l2_error[k]);
+    error_tables(o, view, fmt::format(", order {}", n));
+  }
+
+  o << "## Runs\n\n| method | budget | seconds | samples | rel L2 | max bin | rel sum |\n"
+       "|---|---|---|---|---|---|---|\n";
+  for (const auto& r : report.runs)
+    o << fmt::format("| {} | {:g} {} | {:.4g} | {} | {:.3e} | {:.3e} | {:.2e} |\n",
+                     to_string(r.method), r.budget, to_string(r.kind), r.seconds, r.samples,
+                     r.rel_l2, r.max_bin, r.rel_sum);
+  o << "\n";
+  write_text(path, o.str());
+}
+
+namespace {
+
+// The time-to-1 % table and the equal-time MSE ratios of the runs' rel_l2 (`what` names the
+// quantity in the headings: "" for the whole transient, ", order n" for one order).
+void error_tables(std::ostringstream& o, const BenchReport& report, const std::string& what) {
+  o << fmt::format("## Time to 1 % relative L2 error{}\n\n", what);
   o << "| method | time to 1 % | best error (at) | fitted slope d log e / d log t |\n";
   o << "|---|---|---|---|\n";
   const auto methods = methods_of(report);
@@ -141,8 +185,8 @@ void write_summary_md(const BenchReport& report, const std::filesystem::path& pa
   for (std::size_t i = 0; i < methods.size(); ++i) {
     const RenderMethod other = methods[i];
     if (other == base) continue;
-    o << fmt::format("## Equal-time MSE ratio: MSE({}) / MSE({})\n\n", to_string(base),
-                     to_string(other));
+    o << fmt::format("## Equal-time MSE ratio: MSE({}) / MSE({}){}\n\n", to_string(base),
+                     to_string(other), what);
     o << fmt::format(
         "Above 1, {} reaches a lower error in the same time; interpolated in log-log "
         "between ladder points.\n\n",
@@ -181,16 +225,9 @@ void write_summary_md(const BenchReport& report, const std::filesystem::path& pa
                        to_string(base), *t1[jb] / *t1[i]);
     o << "\n";
   }
-
-  o << "## Runs\n\n| method | budget | seconds | samples | rel L2 | max bin | rel sum |\n"
-       "|---|---|---|---|---|---|---|\n";
-  for (const auto& r : report.runs)
-    o << fmt::format("| {} | {:g} {} | {:.4g} | {} | {:.3e} | {:.3e} | {:.2e} |\n",
-                     to_string(r.method), r.budget, to_string(r.kind), r.seconds, r.samples,
-                     r.rel_l2, r.max_bin, r.rel_sum);
-  o << "\n";
-  write_text(path, o.str());
 }
+
+}  // namespace
 
 std::vector<std::filesystem::path> write_bench_outputs(const BenchReport& report,
                                                        const std::filesystem::path& dir) {

@@ -80,6 +80,11 @@ struct BenchReference {
   std::filesystem::path file;  // where it is cached (empty when caching is off)
   bool from_cache = false;
   std::vector<float> H;  // layout of Capture::H
+  // With more than one recorded order (render.bounces, docs/path_orders.md): order
+  // first_order + i in order_H[i], with its own estimated error; the bench judges every order.
+  int first_order = 3;
+  std::vector<std::vector<float>> order_H;
+  std::vector<double> order_rel_l2_error;
 };
 
 // The resolved config with everything that does not change the expected transient normalised
@@ -114,6 +119,9 @@ struct BenchRun {
   double rel_sum = 0;           // mean over repeats
   int threads = 0;
   std::size_t triangles = 0;
+  // Per recorded order (when the reference has them): relative L2 error of that order's
+  // transient against the reference's, RMS over repeats, and with the reference noise removed.
+  std::vector<double> order_rel_l2, order_rel_l2_corrected;
 };
 
 struct MachineInfo {
