@@ -4,6 +4,7 @@
 
 #include <tbb/enumerable_thread_specific.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -40,6 +41,15 @@ struct Walk {
   int count = 1;
 };
 
+// The first vertex of a walk from a wall spot, drawn on the hidden scene by area: triangle f
+// with probability w_f / W (w_f = its area x the segment factor to the spot at its centroid,
+// with floors, x its albedo), then uniformly on it, so p_A = w_f / (W area_f) on all of f.
+// Unlike a cosine-weighted ray, no draw leaves the scene.
+struct SpotTable {
+  std::vector<double> cdf;       // running sums of w_f / W
+  std::vector<double> density;   // p_A on triangle f
+};
+
 // One path l = v[0] -> ... -> v[n-1] = s and what its strategies' densities need.
 struct Path {
   std::array<PathVertex, kMaxVertices> v;
@@ -48,6 +58,8 @@ struct Path {
   // along[i]: length from v[0] to v[i]; fwd[i] (bwd[i]): area density of v[i] as a step of a
   // walk from l (from s); prefix[c] = prod_{i<=c} fwd[i], suffix[c] = prod_{i>=c} bwd[i].
   std::array<double, kMaxVertices> along{}, fwd{}, bwd{}, prefix{}, suffix{};
+  const SpotTable* laser_table = nullptr;   // the first vertex's density from l
+  const SpotTable* sensor_table = nullptr;  // and from s
 };
 
 struct Scratch {
@@ -55,6 +67,7 @@ struct Scratch {
   EllipsoidalConnection sample, eval;  // the one being sampled, and one to evaluate pdfs
   Walk from_laser, from_sensor;
   Path path;
+  SpotTable laser_table, sensor_table;
 };
 
 // Area density of the walk step cur -> next (reached cur from prev; prev null: cur is the wall
@@ -95,14 +108,21 @@ class EllipsoidalPaths final : public LongerPaths {
     Scratch& sc = m_scratch.local();
     const WallSpot& l = m_geometry.laser(pair);
     const WallSpot& s = m_geometry.sensor(pair);
+    build_table(l, &sc.laser_table);
+    if (s.p == l.p)
+      sc.sensor_table = sc.laser_table;
+    else
+      build_table(s, &sc.sensor_table);
+    sc.path.laser_table = &sc.laser_table;
+    sc.path.sensor_table = &sc.sensor_table;
     const int first = std::max(4, m_min_order);
     const int walk_vertices = m_max_order - 2;  // the end splits of the highest order
     for (long long i = 0; i < samples; ++i) {
       const std::uint64_t base = std::uint64_t(i) * kStreamsPerSample;
       Pcg32 rl = streams.for_path_extension(pair, base);
       Pcg32 rs = streams.for_path_extension(pair, base + 1);
-      trace(l, walk_vertices, rl, &sc.from_laser);
-      trace(s, walk_vertices, rs, &sc.from_sensor);
+      trace(l, sc.laser_table, walk_vertices, rl, &sc.from_laser);
+      trace(s, sc.sensor_table, walk_vertices, rs, &sc.from_sensor);
       for (int n = first; n <= m_max_order; ++n) {
         Pcg32 rc = streams.for_path_extension(pair, base + 2 + std::uint64_t(n));
         double* out = row + std::size_t(n - m_min_order) * std::size_t(m_geometry.bins);
@@ -113,20 +133,49 @@ class EllipsoidalPaths final : public LongerPaths {
   }
 
  private:
-  // A walk of up to `vertices` vertices beyond the spot; two numbers per step, drawn until it
-  // ends (so a longer walk extends a shorter one number for number).
-  void trace(const WallSpot& spot, int vertices, Pcg32& rng, Walk* w) const {
+  void build_table(const WallSpot& spot, SpotTable* t) const {
+    const std::size_t nt = m_normal.size();
+    t->cdf.resize(nt);
+    t->density.resize(nt);
+    double total = 0.0;
+    for (std::size_t f = 0; f < nt; ++f) {
+      const Vec3 d = m_centroid[f] - spot.p;
+      const double d2 = d.squaredNorm(), id = 1.0 / std::sqrt(d2);
+      const Vec3& p0 = m_mesh.bvh.triangle(std::uint32_t(f)).p0;
+      double w = 0.0;
+      if (std::abs(m_normal[f].dot(spot.p - p0)) > m_tolerance && d2 > 0.0)
+        w = m_mesh.area[f] * m_scene.albedo[f] * std::max(spot.n.dot(d) * id, kCosineFloor) *
+            std::max(std::abs(m_normal[f].dot(d)) * id, kCosineFloor) / d2;
+      total += w;
+      t->cdf[f] = total;
+      t->density[f] = w;
+    }
+    for (std::size_t f = 0; f < nt; ++f) {
+      t->cdf[f] = total > 0.0 ? t->cdf[f] / total : 0.0;
+      t->density[f] = total > 0.0 && m_mesh.area[f] > 0.0 ? t->density[f] / (total * m_mesh.area[f]) : 0.0;
+    }
+  }
+
+  // A walk of up to `vertices` vertices beyond the spot: the first by area (SpotTable, three
+  // numbers, and a shadow ray), then two numbers per step, drawn until it ends (so a longer walk
+  // extends a shorter one number for number).
+  void trace(const WallSpot& spot, const SpotTable& table, int vertices, Pcg32& rng,
+             Walk* w) const {
     w->v[0] = wall_vertex(spot, m_geometry.wall_albedo);
     w->count = 1;
-    if (vertices < 1) return;
-    const double u1 = rng.next_double(), u2 = rng.next_double();
-    double cos_w = 0.0;
-    const Vec3 dir = cosine_direction(spot.n, u1, u2, &cos_w);
-    WalkStep st;
-    if (!(cos_w > kGrazingCosine) || !m_walker.first_hit(spot.p, dir, false, 0, &st)) return;
-    w->v[1] = st.next;
-    w->face[1] = st.face;
+    if (vertices < 1 || table.cdf.empty() || !(table.cdf.back() > 0.0)) return;
+    const double u0 = rng.next_double(), u1 = rng.next_double(), u2 = rng.next_double();
+    const std::size_t f = std::size_t(
+        std::upper_bound(table.cdf.begin(), table.cdf.end() - 1, u0) - table.cdf.begin());
+    if (!(table.density[f] > 0.0)) return;
+    const Triangle& t = m_mesh.bvh.triangle(std::uint32_t(f));
+    const double r = std::sqrt(u1);
+    const Vec3 x = (1.0 - r) * t.p0 + (r * (1.0 - u2)) * t.p1 + (r * u2) * t.p2;
+    if (!(spot.n.dot(x - spot.p) > 0.0) || !m_rays.visible(spot.p, x)) return;
+    w->v[1] = {x, m_normal[f], m_scene.albedo[f], false};
+    w->face[1] = std::uint32_t(f);
     w->count = 2;
+    WalkStep st;
     while (w->count <= vertices) {
       const int k = w->count;
       const double a = rng.next_double(), b = rng.next_double();
@@ -270,9 +319,14 @@ class EllipsoidalPaths final : public LongerPaths {
     const double leg = m_geometry.leg_offset(pair);
     if (bin < 0) bin = m_geometry.bin_of(p.along[n - 1] + leg);
     if (bin < 0) return;
+    // The first vertex from each spot by its table, the others by the walk's steps.
+    auto first = [&](const SpotTable* t, int i) {
+      return p.v[i].on_wall ? 0.0 : t->density[p.face[i]];
+    };
     for (int i = 1; i <= n - 2; ++i) {
-      p.fwd[i] = step_pdf(i >= 2 ? &p.v[i - 2] : nullptr, p.v[i - 1], p.v[i]);
-      p.bwd[i] = step_pdf(i + 2 <= n - 1 ? &p.v[i + 2] : nullptr, p.v[i + 1], p.v[i]);
+      p.fwd[i] = i == 1 ? first(p.laser_table, 1) : step_pdf(&p.v[i - 2], p.v[i - 1], p.v[i]);
+      p.bwd[i] = i == n - 2 ? first(p.sensor_table, n - 2)
+                            : step_pdf(&p.v[i + 2], p.v[i + 1], p.v[i]);
     }
     p.prefix[0] = 1.0;
     for (int i = 1; i <= n - 2; ++i) p.prefix[i] = p.prefix[i - 1] * p.fwd[i];
