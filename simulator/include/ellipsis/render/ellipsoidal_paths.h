@@ -2,8 +2,9 @@
 // estimator and longer paths"): the prefix/suffix construction of Pediredla et al. 2019.
 //
 // Per sample of a pair (l, s): a prefix walk from the laser spot l and a suffix walk from the
-// sensor spot s (render/path_walk.h, cosine-weighted steps, no roulette), each up to n_max - 2
-// vertices. A path of order n, l = v0 -> v1 -> ... -> v_{n-2} -> v_{n-1} = s, is then built by
+// sensor spot s, each up to n_max - 2 vertices: the first drawn by area on the hidden scene (a
+// per-spot triangle table, so no draw leaves the scene), the others by the cosine-weighted
+// steps of render/path_walk.h (no roulette: every vertex has a known density). A path of order n, l = v0 -> v1 -> ... -> v_{n-2} -> v_{n-1} = s, is then built by
 // n strategies:
 //   - a connection at c (1 <= c <= n - 2): prefix v1..v_{c-1} (length t1), suffix
 //     v_{c+1}..v_{n-2} (length t2), and v_c on the spheroid with foci v_{c-1}, v_{c+1} and
