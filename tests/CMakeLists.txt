@@ -15,6 +15,8 @@ set(ELLIPSIS_SLOW_TESTS
     "EvaluateDataset.*"                                # renders and evaluates a dataset (~10 s)
     "Ellipsoidal.AllocationAndVisibilityGuide*"        # statistical: many independent renders
     "Ellipsoidal.AgreesWithPathtraceOnTheBunny"        # statistical: two estimators agree
+    "TimeBudget.HoldsWhenOnePassIsLongerThanTheBudget" # a 1 s budget, timed
+    "TimeBudget.PartialLastPassIsUnbiased"             # statistical: 32 renders
     "SensorFit.*"                                      # per-scan-point fits (~5-10 s each)
     "CliSensor.*"                                      # spad renders and a fit via the CLI
     "Multibounce.TwoFacingPatches*"                    # order 4 against a quadrature (~3-8 s)

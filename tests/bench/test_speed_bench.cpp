@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "ellipsis/render/pass_schedule.h"
 #include "ellipsis/core/error.h"
 #include "ellipsis/render/estimator.h"
 #include "ellipsis/bench/speed_bench.h"
@@ -34,6 +35,23 @@ fs::path write_file(const fs::path& p, const std::string& text) {
   return p;
 }
 
+TEST(SpeedBenchError, NearestRankQuantile) {
+  // 2000 errors 1..2000 (shuffled order): the 99.9th percentile is rank 1998; 0.5 is rank 1000.
+  std::vector<double> v;
+  for (int i = 2000; i >= 1; --i) v.push_back(double((i * 7919) % 2000 + 1));
+  EXPECT_EQ(nearest_rank_quantile(v, 0.999), 1998.0);
+  EXPECT_EQ(nearest_rank_quantile(v, 0.5), 1000.0);
+  EXPECT_EQ(nearest_rank_quantile(v, 1.0), 2000.0);
+  std::vector<double> none;
+  EXPECT_EQ(nearest_rank_quantile(none, 0.999), 0.0);
+  // One firefly among 2000 bins moves the maximum, not the percentile.
+  std::vector<float> ref(2000, 1.0f), h(2000, 1.01f);
+  h[17] = 3.0f;
+  const ErrorMetrics m = compare_to_reference(h, ref);
+  EXPECT_NEAR(m.max_bin, 2.0, 1e-6);
+  EXPECT_NEAR(m.p999_bin, 0.01, 1e-6);
+}
+
 TEST(SpeedBenchError, HandMadeCase) {
   // Reference peak 100: bins >= 1 are judged; the 0.5 bin is below 1 % of the peak.
   const std::vector<float> ref{1.0f, 2.0f, 0.0f, 100.0f, 0.5f};
@@ -44,6 +62,8 @@ TEST(SpeedBenchError, HandMadeCase) {
   // Judged: 1 (0.5 / 1), 2 (0), 100 (2 / 100): max 0.5; the 0.5 bin (error 2.0) is not.
   EXPECT_EQ(m.bins_judged, 3u);
   EXPECT_NEAR(m.max_bin, 0.5, 1e-12);
+  // Of 3 judged bins the 99.9th percentile by nearest rank is the largest (rank ceil(2.997)).
+  EXPECT_NEAR(m.p999_bin, 0.5, 1e-12);
   // Sums: h 103, r 103.5.
   EXPECT_NEAR(m.rel_sum, 0.5 / 103.5, 1e-9);
   // A lower threshold brings the 0.5 bin in: error |1.5 - 0.5| / 0.5 = 2.
@@ -236,6 +256,8 @@ TEST(SpeedBenchSmoke, TinySceneWritesCsvPlotAndSummary) {
 
   const auto rows = read_csv(d / "out" / "results.csv");
   ASSERT_EQ(rows.size(), 8u);  // header + 3 + 1 (time rung) + 3
+  const PassSchedule schedule(16, std::size_t(c.render.capture.grid[0] * c.render.capture.grid[1]),
+                              true);
   const std::vector<std::string> head{"method", "budget", "seconds", "samples", "rel_l2_error",
                                       "max_bin_error", "budget_kind"};
   ASSERT_GE(rows[0].size(), head.size());
@@ -251,10 +273,14 @@ TEST(SpeedBenchSmoke, TinySceneWritesCsvPlotAndSummary) {
       errors[rows[r][0]].push_back(std::stod(rows[r][4]));
       EXPECT_EQ(samples, std::llround(std::stod(rows[r][1])));
     } else {
-      // A time rung renders passes of the first sample rung (16) until 0.02 s are spent.
+      // A time rung renders growing passes of at most the first sample rung (16) until
+      // 0.02 s are spent (render/pass_schedule.h): its samples are a total of that schedule.
       EXPECT_EQ(rows[r][6], "seconds");
       EXPECT_GT(samples, 0);
-      EXPECT_EQ(samples % 16, 0);
+      bool on_schedule = false;
+      for (std::uint64_t p = 1; p < 100000 && !on_schedule; ++p)
+        on_schedule = schedule.total(p) == samples;
+      EXPECT_TRUE(on_schedule) << samples;
       EXPECT_GE(std::stod(rows[r][2]), 0.02);
     }
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "ellipsis/render/pass_schedule.h"
 #include "ellipsis/render/renderer.h"
 
 namespace ellipsis {
@@ -102,14 +103,17 @@ TEST(Render, DeterministicAcrossThreadCounts) {
   EXPECT_FALSE(render(c2, {2, false}).capture.H == one.capture.H);
 }
 
-TEST(Render, TimeBudgetRunsWholePasses) {
+TEST(Render, TimeBudgetRunsProgressivePasses) {
   RenderConfig c = parse(
       "scene: {objects: [{shape: quad, size: [0.5, 0.5], position: [0, 0, 0.5]}]}\n"
       "capture: {grid: [4, 4]}\ntime: {bins: 64, bin_width: 0.05}\n"
       "render: {method: pathtrace, samples: 100, time_budget: 0.2}\nground_truth: {enabled: false}\n");
   const RenderResult r = render(c, {});
   EXPECT_GT(r.stats.passes, 1);
-  EXPECT_EQ(r.stats.samples_per_point, r.stats.passes * 100);
+  // Passes of 1, 2, 4, 8, 15, ... samples (16 blocks: 80 % growth), capped at 100
+  // (render/pass_schedule.h).
+  const PassSchedule schedule(100, 16, true);
+  EXPECT_EQ(r.stats.samples_per_point, schedule.total(std::uint64_t(r.stats.passes)));
   EXPECT_GE(r.stats.seconds_render, 0.2);
 }
 

@@ -16,6 +16,7 @@
 #include "ellipsis/render/interreflection.h"
 #include "ellipsis/render/sensor_model.h"
 #include "ellipsis/render/memory_plan.h"
+#include "ellipsis/render/pass_schedule.h"
 #include "ellipsis/render/transient_film.h"
 #include "ellipsis/scene/embree_scene.h"
 #include "ellipsis/scene/scene.h"
@@ -60,6 +61,7 @@ std::string scene_info_yaml(const RenderConfig& config, const RenderStats* stats
   e << YAML::Key << "seed" << YAML::Value << config.render.seed;
   if (stats) {
     e << YAML::Key << "passes" << YAML::Value << stats->passes;
+    e << YAML::Key << "work_units" << YAML::Value << stats->work_units;
     e << YAML::Key << "samples" << YAML::Value << stats->samples_per_point;
     e << YAML::Key << "threads" << YAML::Value << stats->threads;
     e << YAML::Key << "triangles" << YAML::Value << stats->triangles;
@@ -165,9 +167,9 @@ RenderResult render(const RenderConfig& config, const RenderOptions& options,
   TransientFilm film(slab_pairs, geometry.bins, orders);
   std::vector<float> slab(sink ? slab_pairs * bins : 0);
 
-  // Progressive passes per slab: each pass adds `samples` samples to every pair of the slab,
-  // with random streams per (pass, pair), so the result depends on the seed and the number of
-  // passes only. A time budget is shared evenly among the slabs.
+  // Progressive passes per slab as work units (render/pass_schedule.h): random streams per
+  // (pass, pair), units claimed in order, so the result depends on the seed and the number of
+  // units done only. A time budget is shared evenly among the slabs.
   t0 = Clock::now();
   const long long samples = config.render.samples;
   const double budget = config.render.time_budget / double(nslabs);
@@ -175,27 +177,36 @@ RenderResult render(const RenderConfig& config, const RenderOptions& options,
   for (std::size_t i = 0; i < nslabs; ++i) {
     const std::size_t first = i * slab_pairs;
     const std::vector<PairBlock> blocks = slab_blocks(geometry, first, slab_pairs);
+    const PassSchedule schedule(samples, blocks.size(), budget > 0 || options.work_units > 0);
     film.clear();
-    long long passes = 0;
-    const auto slab_t0 = Clock::now();
-    do {
-      const std::string label =
-          nslabs > 1 ? fmt::format("laser {}/{}", i + 1, nslabs)
-                     : (budget > 0 ? fmt::format("render pass {}", passes + 1) : "render");
-      ProgressBar bar(label, blocks.size(), show);
-      const RandomStreams streams{config.render.seed, std::uint64_t(passes), npairs};
-      parallel_for(blocks.size(), [&](std::size_t b) {
-        estimator->render_block(blocks[b], samples, streams,
-                                film.row(blocks[b].first_pair - first));
-        bar.advance();
-      });
-      ++passes;
-    } while (budget > 0 && seconds_since(slab_t0) < budget);
-    if (i == 0) stats.passes = passes;
-    const double norm = 1.0 / double(passes * samples);
+    const std::string label = nslabs > 1 ? fmt::format("laser {}/{}", i + 1, nslabs)
+                                         : (budget > 0 ? "render (first pass)" : "render");
+    ProgressBar bar(label, blocks.size(), show);
+    const std::uint64_t units =
+        run_units(schedule, {budget, options.work_units}, [&](std::uint64_t pass, std::size_t b) {
+          const RandomStreams streams{config.render.seed, pass, npairs};
+          estimator->render_block(blocks[b], schedule.samples(pass), streams,
+                                  film.row(blocks[b].first_pair - first));
+          if (pass == 0) bar.advance();
+        });
+    bar.finish();
+    if (i == 0) {
+      stats.passes = (long long)(units / blocks.size());
+      stats.work_units = units;
+      stats.samples_per_point = schedule.total(units / blocks.size());
+    }
+    // Each block by its own sample total (the blocks of a last, partial pass have one more).
+    std::vector<double> block_norm(blocks.size());
+    for (std::size_t b = 0; b < blocks.size(); ++b)
+      block_norm[b] = 1.0 / double(schedule.total(schedule.passes_of_block(units, b)));
+    std::vector<double> pair_norm(slab_pairs);
+    for (std::size_t b = 0; b < blocks.size(); ++b)
+      for (std::size_t j = 0; j < blocks[b].count; ++j)
+        pair_norm[blocks[b].first_pair - first + j] = block_norm[b];
     float* out = sink ? slab.data() : cap.H.data() + first * bins;
     for (std::size_t p = 0; p < slab_pairs; ++p) {
       const double* row = film.row(p);
+      const double norm = pair_norm[p];
       for (std::size_t k = 0; k < bins; ++k) {
         // The capture holds the sum of the rendered orders (summed in double, then rounded).
         double v = 0.0;
@@ -218,7 +229,6 @@ RenderResult render(const RenderConfig& config, const RenderOptions& options,
     for (float v : h) e += v;
     stats.order_energy.push_back(e);
   }
-  stats.samples_per_point = stats.passes * samples;
 
   if (config.ground_truth.enabled) {
     t0 = Clock::now();

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <filesystem>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -21,14 +22,20 @@ namespace ellipsis {
 struct RenderOptions {
   int threads = 0;        // 0 = all hardware threads
   bool progress = false;  // draw a progress bar on stderr
+  // > 0: render exactly this many work units (render/pass_schedule.h) with the time-budget
+  // schedule, whatever render.time_budget says (with a budget: whichever ends first). A budget
+  // render's scene_info records its `work_units`: this reproduces it bit for bit.
+  std::uint64_t work_units = 0;
 };
 
 struct RenderStats {
   double seconds_scene = 0;   // scene build (meshes, Embree)
   double seconds_render = 0;  // estimator passes
   double seconds_ground_truth = 0;
-  long long passes = 0;             // of the first slab (every slab when time_budget is 0)
-  long long samples_per_point = 0;  // total over passes (pathtrace: per pair; ellipsoidal: per bin)
+  long long passes = 0;  // complete passes of the first slab (every slab when time_budget is 0)
+  std::uint64_t work_units = 0;     // units done in the first slab (render/pass_schedule.h)
+  long long samples_per_point = 0;  // total over the complete passes (pathtrace: per pair;
+                                    // ellipsoidal: per bin); a partial last pass adds to some pairs
   std::size_t triangles = 0;
   int threads = 0;
   std::vector<std::string> warnings;
