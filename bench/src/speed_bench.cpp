@@ -59,6 +59,7 @@ BenchRun run_rung(const BenchConfig& config, const BenchLadder& ladder, const Ru
     const ErrorMetrics m = compare_to_reference(res.capture.H, ref.H);
     e2 += m.rel_l2 * m.rel_l2;
     run.max_bin += m.max_bin;
+    run.p999_bin += m.p999_bin;
     run.rel_sum += m.rel_sum;
     run.seconds += res.stats.seconds_render;
     run.seconds_scene += res.stats.seconds_scene;
@@ -71,6 +72,7 @@ BenchRun run_rung(const BenchConfig& config, const BenchLadder& ladder, const Ru
   run.rel_l2_corrected =
       std::sqrt(std::max(0.0, run.rel_l2 * run.rel_l2 - ref.rel_l2_error * ref.rel_l2_error));
   run.max_bin /= n;
+  run.p999_bin /= n;
   run.rel_sum /= n;
   run.seconds /= n;
   run.seconds_scene /= n;
@@ -144,9 +146,9 @@ BenchReport run_speed_bench(const BenchConfig& config, const BenchOptions& optio
       if (options.log)
         options.log(
             fmt::format("{:<11} {} {:>8g}: {:8.3f} s, {:>7} samples, rel L2 {:.3e}, "
-                        "max bin {:.3e}",
+                        "max bin {:.3e}, p99.9 bin {:.3e}",
                         to_string(run.method), to_string(run.kind), run.budget, run.seconds,
-                        run.samples, run.rel_l2, run.max_bin));
+                        run.samples, run.rel_l2, run.max_bin, run.p999_bin));
       report.runs.push_back(run);
     }
   }

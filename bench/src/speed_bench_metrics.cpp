@@ -12,6 +12,11 @@
 
 namespace ellipsis {
 
+namespace {
+// The quantile of the per-bin relative errors reported beside the maximum (p999_bin).
+constexpr double kFireflyQuantile = 0.999;
+}  // namespace
+
 ErrorMetrics compare_to_reference(const std::vector<float>& h, const std::vector<float>& ref,
                                   double peak_fraction) {
   if (h.size() != ref.size())
@@ -31,12 +36,23 @@ ErrorMetrics compare_to_reference(const std::vector<float>& h, const std::vector
   m.rel_l2 = std::sqrt(e2 / r2);
   m.rel_sum = std::abs(sum_h - sum_r) / std::abs(sum_r);
   const double threshold = peak_fraction * peak;
+  std::vector<double> rel;
   for (std::size_t i = 0; i < ref.size(); ++i) {
     if (!(double(ref[i]) >= threshold)) continue;
-    m.max_bin = std::max(m.max_bin, std::abs(double(h[i]) - double(ref[i])) / double(ref[i]));
-    ++m.bins_judged;
+    rel.push_back(std::abs(double(h[i]) - double(ref[i])) / double(ref[i]));
+    m.max_bin = std::max(m.max_bin, rel.back());
   }
+  m.bins_judged = rel.size();
+  m.p999_bin = nearest_rank_quantile(rel, kFireflyQuantile);
   return m;
+}
+
+double nearest_rank_quantile(std::vector<double>& values, double q) {
+  if (values.empty()) return 0.0;
+  const double rank = std::ceil(std::clamp(q, 0.0, 1.0) * double(values.size()));
+  const std::size_t i = std::size_t(std::max(rank, 1.0)) - 1;
+  std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(i), values.end());
+  return values[i];
 }
 
 double half_difference_error(const std::vector<float>& a, const std::vector<float>& b) {

@@ -70,12 +70,14 @@ bool fit_is_sane(const std::vector<BenchRun>& runs, RenderMethod m) {
 void write_results_csv(const BenchReport& report, const std::filesystem::path& path) {
   std::ostringstream out;
   out << "method,budget,seconds,samples,rel_l2_error,max_bin_error,budget_kind,repeats,"
-         "rel_l2_corrected,rel_sum_error,seconds_scene,threads,triangles,reference_error\n";
+         "rel_l2_corrected,rel_sum_error,seconds_scene,threads,triangles,reference_error,"
+         "p999_bin_error\n";
   for (const auto& r : report.runs)
-    out << fmt::format("{},{:g},{:.6g},{},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6g},{},{},{:.6e}\n",
-                       to_string(r.method), r.budget, r.seconds, r.samples, r.rel_l2, r.max_bin,
-                       to_string(r.kind), r.repeats, r.rel_l2_corrected, r.rel_sum, r.seconds_scene,
-                       r.threads, r.triangles, report.reference.rel_l2_error);
+    out << fmt::format(
+        "{},{:g},{:.6g},{},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6g},{},{},{:.6e},{:.6e}\n",
+        to_string(r.method), r.budget, r.seconds, r.samples, r.rel_l2, r.max_bin,
+        to_string(r.kind), r.repeats, r.rel_l2_corrected, r.rel_sum, r.seconds_scene, r.threads,
+        r.triangles, report.reference.rel_l2_error, r.p999_bin);
   write_text(path, out.str());
 }
 
@@ -182,12 +184,12 @@ void write_summary_md(const BenchReport& report, const std::filesystem::path& pa
     o << "\n";
   }
 
-  o << "## Runs\n\n| method | budget | seconds | samples | rel L2 | max bin | rel sum |\n"
-       "|---|---|---|---|---|---|---|\n";
+  o << "## Runs\n\n| method | budget | seconds | samples | rel L2 | max bin | p99.9 bin | rel sum |\n"
+       "|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : report.runs)
-    o << fmt::format("| {} | {:g} {} | {:.4g} | {} | {:.3e} | {:.3e} | {:.2e} |\n",
+    o << fmt::format("| {} | {:g} {} | {:.4g} | {} | {:.3e} | {:.3e} | {:.3e} | {:.2e} |\n",
                      to_string(r.method), r.budget, to_string(r.kind), r.seconds, r.samples,
-                     r.rel_l2, r.max_bin, r.rel_sum);
+                     r.rel_l2, r.max_bin, r.p999_bin, r.rel_sum);
   o << "\n";
   write_text(path, o.str());
 }

@@ -57,6 +57,9 @@ BenchConfig load_bench_config(const std::filesystem::path& path,
 struct ErrorMetrics {
   double rel_l2 = 0;   // ||H - R||_2 / ||R||_2 over every (point, bin)
   double max_bin = 0;  // max |H - R| / R over the bins with R >= peak_fraction * max R
+  // The 99.9th percentile (nearest rank) of |H - R| / R over the same bins: the fireflies'
+  // measure that, unlike max_bin, a single unlucky bin of millions does not set.
+  double p999_bin = 0;
   double rel_sum = 0;  // |sum H - sum R| / sum R: error of the steady-state total (bias check)
   std::size_t bins_judged = 0;  // bins that entered max_bin
 };
@@ -64,6 +67,10 @@ struct ErrorMetrics {
 // Throws RuntimeError when sizes differ or the reference is all zeros.
 ErrorMetrics compare_to_reference(const std::vector<float>& h, const std::vector<float>& ref,
                                   double peak_fraction = 0.01);
+
+// The q-quantile (0 < q <= 1) of `values` by nearest rank: the smallest v with at least
+// ceil(q n) values <= v (0 for none). Reorders `values`.
+double nearest_rank_quantile(std::vector<double>& values, double q);
 
 // Relative L2 error of the mean (A + B) / 2 of two independent renders: ||A - B|| / 2 / ||mean||
 // (the error of each has variance s^2 per bin, the mean's s^2 / 2, the difference's 2 s^2).
@@ -111,6 +118,7 @@ struct BenchRun {
   double rel_l2 = 0;            // RMS over repeats
   double rel_l2_corrected = 0;  // sqrt(max(0, rel_l2^2 - ref_err^2)): reference noise removed
   double max_bin = 0;           // mean over repeats
+  double p999_bin = 0;          // mean over repeats
   double rel_sum = 0;           // mean over repeats
   int threads = 0;
   std::size_t triangles = 0;
