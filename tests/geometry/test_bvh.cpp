@@ -89,6 +89,21 @@ TEST(Bvh, QueryEqualsBruteForceOnRandomScenes) {
           ASSERT_EQ(ranges[i].min, r.min);
           ASSERT_EQ(ranges[i].max, r.max);
         }
+        // With an accept filter: the unfiltered list (same order, same ranges) less the
+        // rejected ids.
+        const auto odd = [](uint32_t id) { return id % 3 != 0; };
+        std::vector<uint32_t> fids;
+        std::vector<PathLengthRange> franges;
+        query.query(t0, t1, &fids, &franges, odd);
+        std::size_t j = 0;
+        for (std::size_t i = 0; i < ids.size(); ++i) {
+          if (!odd(ids[i])) continue;
+          ASSERT_LT(j, fids.size());
+          ASSERT_EQ(fids[j], ids[i]);
+          ASSERT_EQ(franges[j].min, ranges[i].min);
+          ++j;
+        }
+        ASSERT_EQ(j, fids.size());
         std::sort(ids.begin(), ids.end());
         ASSERT_EQ(ids, want) << "kind " << kind << " p " << p << " b " << b;
       }

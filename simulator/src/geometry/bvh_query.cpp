@@ -58,6 +58,12 @@ void PathLengthQuery::query(double tau0, double tau1, std::vector<uint32_t>* out
 
 void PathLengthQuery::query(double tau0, double tau1, std::vector<uint32_t>* ids,
                             std::vector<PathLengthRange>* ranges) {
+  query(tau0, tau1, ids, ranges, {});
+}
+
+void PathLengthQuery::query(double tau0, double tau1, std::vector<uint32_t>* ids,
+                            std::vector<PathLengthRange>* ranges,
+                            const std::function<bool(uint32_t)>& accept) {
   ids->clear();
   ranges->clear();
   const auto& nodes = m_bvh->nodes();
@@ -76,9 +82,11 @@ void PathLengthQuery::query(double tau0, double tau1, std::vector<uint32_t>* ids
       continue;
     }
     for (uint32_t s = node.offset; s < node.offset + node.count; ++s) {
+      const uint32_t id = m_bvh->order()[s];
+      if (accept && !accept(id)) continue;
       const PathLengthRange r = slot_range(s);
       if (!r.meets(lo, hi)) continue;
-      ids->push_back(m_bvh->order()[s]);
+      ids->push_back(id);
       ranges->push_back(r);
     }
   }

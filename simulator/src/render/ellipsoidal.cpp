@@ -116,13 +116,17 @@ class EllipsoidalEstimator final : public Estimator {
     const int k1 = std::min(m_geometry.bins - 1, int(std::floor((reach.max - t0) / dt)));
     if (k0 > k1) return;
 
-    const std::size_t nt = conn.query(l.p, s.p, t0, dt, k0, k1);
-    for (std::size_t i = 0; i < nt; ++i) {
-      const std::uint32_t id = conn.triangle(i);
+    // The opaque rule holds for the whole plane: l and s on opposite sides, no contribution
+    // (about half a closed mesh). Tested in the query, before the exact range: the candidates
+    // and their order are the same as when such triangles got importance 0.
+    const auto same_side = [&](std::uint32_t id) {
       const Vec3& n = m_normal[id];
       const Vec3& p0 = m_bvh.triangle(id).p0;
-      // The opaque rule holds for the whole plane: l and s on opposite sides, no contribution.
-      if (!(n.dot(l.p - p0) * n.dot(s.p - p0) > 0.0)) continue;
+      return n.dot(l.p - p0) * n.dot(s.p - p0) > 0.0;
+    };
+    const std::size_t nt = conn.query(l.p, s.p, t0, dt, k0, k1, same_side);
+    for (std::size_t i = 0; i < nt; ++i) {
+      const std::uint32_t id = conn.triangle(i);
       const double ws = m_sensor_guide.weight(si, id);
       const double wl =
           one_leg ? 1.0 : (m_laser_guide.empty() ? 1.0 : m_laser_guide.weight(li, id));
@@ -206,8 +210,8 @@ class EllipsoidalEstimator final : public Estimator {
   // is positive for every candidate on the right side (the exact f is used in the estimate).
   double proxy(std::uint32_t id, const WallSpot& l, const WallSpot& s) const {
     const Vec3 dl = m_centroid[id] - l.p, ds = m_centroid[id] - s.p;
-    const double dl2 = dl.squaredNorm(), ds2 = ds.squaredNorm();
-    const double il = 1.0 / std::sqrt(dl2), is = 1.0 / std::sqrt(ds2);
+    const double dl2 = dl.squaredNorm(), ds2 = l.p == s.p ? dl2 : ds.squaredNorm();
+    const double il = 1.0 / std::sqrt(dl2), is = l.p == s.p ? il : 1.0 / std::sqrt(ds2);
     const double cl = std::max(l.n.dot(dl) * il, 1e-2), cs = std::max(s.n.dot(ds) * is, 1e-2);
     const double cxl = m_normal[id].dot(dl) * il, cxs = m_normal[id].dot(ds) * is;
     return m_scene.albedo[id] * cl * cs * (std::abs(cxl * cxs) + 1e-4) / (dl2 * ds2);

@@ -85,7 +85,8 @@ EllipsoidalConnection::EllipsoidalConnection(const ConnectionMesh& mesh)
     : m_mesh(mesh), m_query(mesh.bvh) {}
 
 std::size_t EllipsoidalConnection::query(const Vec3& f1, const Vec3& f2, double t0, double dt,
-                                         int k0, int k1) {
+                                         int k0, int k1,
+                                         const std::function<bool(std::uint32_t)>& accept) {
   m_foci = Foci(f1, f2);
   m_t0 = t0;
   m_dt = dt;
@@ -99,7 +100,7 @@ std::size_t EllipsoidalConnection::query(const Vec3& f1, const Vec3& f2, double 
     return 0;
   }
   m_query.set_foci(f1, f2);
-  m_query.query(std::max(0.0, t0 + k0 * dt), t0 + (k1 + 1) * dt, &m_ids, &m_ranges);
+  m_query.query(std::max(0.0, t0 + k0 * dt), t0 + (k1 + 1) * dt, &m_ids, &m_ranges, accept);
   m_tri.assign(m_ids.size(), TriangleState{});
   const double inv_dt = 1.0 / dt;
   for (std::size_t i = 0; i < m_ids.size(); ++i) {
@@ -133,8 +134,11 @@ void EllipsoidalConnection::model_tau(std::size_t i) {
   std::sort(g.begin(), g.end());
   ts.tent = Tent(g[0], g[1], g[2]);
   const Tent& tent = ts.tent;
-  const double near =
-      f1 == f2 ? distance_to(f1, tri) : std::min(distance_to(f1, tri), distance_to(f2, tri));
+  // The sphere's exact range is 2 x the closest distance (geometry/closest_point.h), so half its
+  // minimum is that distance bit for bit (unless it was clamped to the maximum).
+  const PathLengthRange& range = m_ranges[i];
+  const double near = f1 == f2 ? (range.min < range.max ? 0.5 * range.min : distance_to(f1, tri))
+                               : std::min(distance_to(f1, tri), distance_to(f2, tri));
   ts.use_tent = tent.width() > 1e-9 * tent.g2 &&
                 tent.g0 - m_ranges[i].min <= kTentMinGap * tent.width() &&
                 m_mesh.diameter[id] < kTentSmall * near;

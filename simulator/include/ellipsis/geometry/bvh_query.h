@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -38,6 +39,10 @@ class PathLengthQuery {
   // what a stratified pick over the list wants), with each triangle's exact range beside it.
   void query(double tau0, double tau1, std::vector<uint32_t>* ids,
              std::vector<PathLengthRange>* ranges);
+  // The same, restricted to the triangles `accept(original id)` keeps, tested before the
+  // exact range is computed (a caller that knows a triangle cannot matter saves its range).
+  void query(double tau0, double tau1, std::vector<uint32_t>* ids,
+             std::vector<PathLengthRange>* ranges, const std::function<bool(uint32_t)>& accept);
   // Exact range of triangle `id` (original id) for the current foci.
   PathLengthRange triangle_range(uint32_t id) const;
 

@@ -25,6 +25,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "ellipsis/geometry/bvh.h"
@@ -56,7 +57,10 @@ class EllipsoidalConnection {
   // Step 1: binds the foci and the bins k0..k1 of width dt, bin k = [t0 + k dt, t0 + (k+1) dt)
   // clipped at tau >= 0. Returns the number of triangles that can reach the window; the caller
   // then sets each one's importance (default 0: never chosen).
-  std::size_t query(const Vec3& f1, const Vec3& f2, double t0, double dt, int k0, int k1);
+  // With `accept`, only the triangles it keeps (original ids) are considered, tested before
+  // their exact range: for triangles the caller would give importance 0 anyway.
+  std::size_t query(const Vec3& f1, const Vec3& f2, double t0, double dt, int k0, int k1,
+                    const std::function<bool(std::uint32_t)>& accept = {});
   std::uint32_t triangle(std::size_t i) const { return m_ids[i]; }
   const PathLengthRange& range(std::size_t i) const { return m_ranges[i]; }
   // importance >= 0 (0: the triangle cannot contribute, e.g. the opaque rule); fine_model false
