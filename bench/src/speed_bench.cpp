@@ -63,6 +63,7 @@ BenchRun run_rung(const BenchConfig& config, const BenchLadder& ladder, const Ru
     run.rel_sum += m.rel_sum;
     run.seconds += res.stats.seconds_render;
     run.seconds_scene += res.stats.seconds_scene;
+    run.cpu_seconds += res.stats.cpu_seconds_render;
     run.samples = res.stats.samples_per_point;  // the same for every repeat of a sample rung
     run.threads = res.stats.threads;
     run.triangles = res.stats.triangles;
@@ -76,6 +77,7 @@ BenchRun run_rung(const BenchConfig& config, const BenchLadder& ladder, const Ru
   run.rel_sum /= n;
   run.seconds /= n;
   run.seconds_scene /= n;
+  run.cpu_seconds /= n;
   return run;
 }
 

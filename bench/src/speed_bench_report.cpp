@@ -71,13 +71,13 @@ void write_results_csv(const BenchReport& report, const std::filesystem::path& p
   std::ostringstream out;
   out << "method,budget,seconds,samples,rel_l2_error,max_bin_error,budget_kind,repeats,"
          "rel_l2_corrected,rel_sum_error,seconds_scene,threads,triangles,reference_error,"
-         "p999_bin_error\n";
+         "p999_bin_error,cpu_seconds\n";
   for (const auto& r : report.runs)
     out << fmt::format(
-        "{},{:g},{:.6g},{},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6g},{},{},{:.6e},{:.6e}\n",
+        "{},{:g},{:.6g},{},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6g},{},{},{:.6e},{:.6e},{:.6g}\n",
         to_string(r.method), r.budget, r.seconds, r.samples, r.rel_l2, r.max_bin,
         to_string(r.kind), r.repeats, r.rel_l2_corrected, r.rel_sum, r.seconds_scene, r.threads,
-        r.triangles, report.reference.rel_l2_error, r.p999_bin);
+        r.triangles, report.reference.rel_l2_error, r.p999_bin, r.cpu_seconds);
   write_text(path, out.str());
 }
 

@@ -262,6 +262,8 @@ TEST(SpeedBenchSmoke, TinySceneWritesCsvPlotAndSummary) {
                                       "max_bin_error", "budget_kind"};
   ASSERT_GE(rows[0].size(), head.size());
   for (std::size_t i = 0; i < head.size(); ++i) EXPECT_EQ(rows[0][i], head[i]);
+  EXPECT_EQ(rows[0][rows[0].size() - 2], "p999_bin_error");
+  EXPECT_EQ(rows[0].back(), "cpu_seconds");
   std::map<std::string, std::vector<double>> budgets, errors;
   for (std::size_t r = 1; r < rows.size(); ++r) {
     ASSERT_EQ(rows[r].size(), rows[0].size());

@@ -58,7 +58,10 @@ TEST(TimeBudget, HoldsWhenOnePassIsLongerThanTheBudget) {
   const RenderResult r = render(c, {2, false});
   EXPECT_LE(r.stats.seconds_render, 1.1 * budget + 0.05);
   EXPECT_GE(r.stats.seconds_render, budget);
-  EXPECT_GT(r.stats.passes, 2);
+  // CPU of the passes: positive, and at most what 2 threads can burn in that wall time.
+  EXPECT_GT(r.stats.cpu_seconds_render, 0.0);
+  EXPECT_LE(r.stats.cpu_seconds_render, 2.0 * r.stats.seconds_render + 0.05);
+  EXPECT_GE(r.stats.passes, 1);  // the first pass (1 sample) always completes
   EXPECT_LT(r.stats.samples_per_point, 1048576);  // no pass of render.samples was reached
   double total = 0;
   for (float v : r.capture.H) {
@@ -79,7 +82,7 @@ TEST(TimeBudget, SameUnitsSameResultWhateverTheThreads) {
                            ELLIPSIS_SOURCE_DIR);
     const RenderResult timed = render(c, {2, false});
     const std::uint64_t units = timed.stats.work_units;
-    ASSERT_GT(units, 64u) << method;  // more than the first pass
+    ASSERT_GE(units, 64u) << method;  // at least the first pass
     c.render.time_budget = 0;
     for (int threads : {1, 2}) {
       RenderOptions o{threads, false};
@@ -88,6 +91,10 @@ TEST(TimeBudget, SameUnitsSameResultWhateverTheThreads) {
       EXPECT_EQ(again.stats.work_units, units) << method;
       EXPECT_TRUE(again.capture.H == timed.capture.H) << method << ", " << threads << " threads";
     }
+    // However loaded the machine, also a fixed count with a partial fourth pass.
+    RenderOptions one{1, false}, two{2, false};
+    one.work_units = two.work_units = 3 * 64 + 17;
+    EXPECT_TRUE(render(c, one).capture.H == render(c, two).capture.H) << method;
   }
 }
 

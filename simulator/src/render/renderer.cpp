@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -28,6 +30,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// User + system CPU seconds of the whole process so far (every thread).
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  auto sec = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+  return sec(u.ru_utime) + sec(u.ru_stime);
 }
 
 // Pairs of one laser spot rendered together by a block (estimator.h): enough to share a laser
@@ -171,6 +181,7 @@ RenderResult render(const RenderConfig& config, const RenderOptions& options,
   // (pass, pair), units claimed in order, so the result depends on the seed and the number of
   // units done only. A time budget is shared evenly among the slabs.
   t0 = Clock::now();
+  const double cpu0 = process_cpu_seconds();
   const long long samples = config.render.samples;
   const double budget = config.render.time_budget / double(nslabs);
   const bool show = options.progress;
@@ -224,6 +235,7 @@ RenderResult render(const RenderConfig& config, const RenderOptions& options,
     if (sink) sink(by_slab ? i : 0, slab.data());
   }
   stats.seconds_render = seconds_since(t0);
+  stats.cpu_seconds_render = process_cpu_seconds() - cpu0;
   for (const auto& h : result.order_H) {
     double e = 0.0;
     for (float v : h) e += v;

@@ -113,6 +113,7 @@ struct BenchRun {
   double budget = 0;         // samples, or seconds of time budget
   double seconds = 0;        // mean render seconds over repeats
   double seconds_scene = 0;  // mean scene-build seconds (not in `seconds`)
+  double cpu_seconds = 0;    // mean process CPU seconds of the passes (RenderStats), all threads
   long long samples = 0;     // samples per point (pathtrace) or per point and bin (ellipsoidal)
   int repeats = 0;
   double rel_l2 = 0;            // RMS over repeats

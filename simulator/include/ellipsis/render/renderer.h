@@ -31,6 +31,10 @@ struct RenderOptions {
 struct RenderStats {
   double seconds_scene = 0;   // scene build (meshes, Embree)
   double seconds_render = 0;  // estimator passes
+  // Process CPU seconds (user + system, every thread) of the estimator passes: on a shared
+  // machine, where other processes stretch the wall time, cpu_seconds_render / threads is what
+  // the passes would take alone (the bench records both).
+  double cpu_seconds_render = 0;
   double seconds_ground_truth = 0;
   long long passes = 0;  // complete passes of the first slab (every slab when time_budget is 0)
   std::uint64_t work_units = 0;     // units done in the first slab (render/pass_schedule.h)
