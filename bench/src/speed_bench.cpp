@@ -69,9 +69,11 @@ BenchRun run_rung(const BenchConfig& config, const BenchLadder& ladder, const Ru
       order_e2[o] += e * e;
     }
     run.max_bin += m.max_bin;
+    run.p999_bin += m.p999_bin;
     run.rel_sum += m.rel_sum;
     run.seconds += res.stats.seconds_render;
     run.seconds_scene += res.stats.seconds_scene;
+    run.cpu_seconds += res.stats.cpu_seconds_render;
     run.samples = res.stats.samples_per_point;  // the same for every repeat of a sample rung
     run.threads = res.stats.threads;
     run.triangles = res.stats.triangles;
@@ -86,9 +88,11 @@ BenchRun run_rung(const BenchConfig& config, const BenchLadder& ladder, const Ru
     run.order_rel_l2_corrected.push_back(std::sqrt(std::max(0.0, e * e - er * er)));
   }
   run.max_bin /= n;
+  run.p999_bin /= n;
   run.rel_sum /= n;
   run.seconds /= n;
   run.seconds_scene /= n;
+  run.cpu_seconds /= n;
   return run;
 }
 
@@ -163,9 +167,9 @@ BenchReport run_speed_bench(const BenchConfig& config, const BenchOptions& optio
                                 run.order_rel_l2[o]);
         options.log(
             fmt::format("{:<11} {} {:>8g}: {:8.3f} s, {:>7} samples, rel L2 {:.3e}, "
-                        "max bin {:.3e}{}",
+                        "max bin {:.3e}, p99.9 bin {:.3e}{}",
                         to_string(run.method), to_string(run.kind), run.budget, run.seconds,
-                        run.samples, run.rel_l2, run.max_bin, orders));
+                        run.samples, run.rel_l2, run.max_bin, run.p999_bin, orders));
       }
       report.runs.push_back(run);
     }

@@ -72,7 +72,8 @@ void error_tables(std::ostringstream& o, const BenchReport& report, const std::s
 void write_results_csv(const BenchReport& report, const std::filesystem::path& path) {
   std::ostringstream out;
   out << "method,budget,seconds,samples,rel_l2_error,max_bin_error,budget_kind,repeats,"
-         "rel_l2_corrected,rel_sum_error,seconds_scene,threads,triangles,reference_error";
+         "rel_l2_corrected,rel_sum_error,seconds_scene,threads,triangles,reference_error,"
+         "p999_bin_error,cpu_seconds";
   // Per recorded order (more than one): its error and its reference's, columns at the end.
   const std::size_t orders = report.reference.order_rel_l2_error.size();
   for (std::size_t k = 0; k < orders; ++k)
@@ -80,10 +81,11 @@ void write_results_csv(const BenchReport& report, const std::filesystem::path& p
                        report.reference.first_order + int(k));
   out << "\n";
   for (const auto& r : report.runs) {
-    out << fmt::format("{},{:g},{:.6g},{},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6g},{},{},{:.6e}",
-                       to_string(r.method), r.budget, r.seconds, r.samples, r.rel_l2, r.max_bin,
-                       to_string(r.kind), r.repeats, r.rel_l2_corrected, r.rel_sum, r.seconds_scene,
-                       r.threads, r.triangles, report.reference.rel_l2_error);
+    out << fmt::format(
+        "{},{:g},{:.6g},{},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6g},{},{},{:.6e},{:.6e},{:.6g}",
+        to_string(r.method), r.budget, r.seconds, r.samples, r.rel_l2, r.max_bin,
+        to_string(r.kind), r.repeats, r.rel_l2_corrected, r.rel_sum, r.seconds_scene, r.threads,
+        r.triangles, report.reference.rel_l2_error, r.p999_bin, r.cpu_seconds);
     for (std::size_t k = 0; k < orders; ++k)
       out << fmt::format(",{:.6e},{:.6e}", k < r.order_rel_l2.size() ? r.order_rel_l2[k] : 0.0,
                          report.reference.order_rel_l2_error[k]);
@@ -133,12 +135,12 @@ void write_summary_md(const BenchReport& report, const std::filesystem::path& pa
     error_tables(o, view, fmt::format(", order {}", n));
   }
 
-  o << "## Runs\n\n| method | budget | seconds | samples | rel L2 | max bin | rel sum |\n"
-       "|---|---|---|---|---|---|---|\n";
+  o << "## Runs\n\n| method | budget | seconds | samples | rel L2 | max bin | p99.9 bin | rel sum |\n"
+       "|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : report.runs)
-    o << fmt::format("| {} | {:g} {} | {:.4g} | {} | {:.3e} | {:.3e} | {:.2e} |\n",
+    o << fmt::format("| {} | {:g} {} | {:.4g} | {} | {:.3e} | {:.3e} | {:.3e} | {:.2e} |\n",
                      to_string(r.method), r.budget, to_string(r.kind), r.seconds, r.samples,
-                     r.rel_l2, r.max_bin, r.rel_sum);
+                     r.rel_l2, r.max_bin, r.p999_bin, r.rel_sum);
   o << "\n";
   write_text(path, o.str());
 }
