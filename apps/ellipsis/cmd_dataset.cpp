@@ -27,13 +27,7 @@ struct SampleArgs {
 void write_scene(const DatasetConfig& d, std::uint64_t index, const std::filesystem::path& path) {
   const std::filesystem::path capture = path.filename().replace_extension(".h5");
   const std::string text = sample_scene_yaml(d, index, capture);
-  AtomicFile file(path);
-  {
-    std::ofstream out(file.temp_path());
-    out << text;
-    if (!out) throw RuntimeError("cannot write " + file.temp_path().string());
-  }
-  file.commit();
+  write_text_atomically(path, text);
   fmt::print("{}\n", path.string());
 }
 

@@ -44,14 +44,7 @@ int run_evaluate_one(const EvaluateArgs& a) {
 
   std::filesystem::path out = a.output;
   if (out.empty()) out = std::filesystem::path(a.recon).replace_extension(".eval.json");
-  {
-    AtomicFile file(out);
-    std::ofstream f(file.temp_path());
-    f << evaluation_json(r);
-    f.close();
-    if (!f) throw RuntimeError("cannot write " + out.string());
-    file.commit();
-  }
+  write_text_atomically(out, evaluation_json(r));
   fmt::print("{}", evaluation_text(r));
   fmt::print(stderr, "ellipsis evaluate: {} vs {} -> {}\n", a.recon, a.ground_truth, out.string());
   return 0;

@@ -49,13 +49,7 @@ int run_fit(const FitArgs& a) {
   if (a.output.empty()) {
     fmt::print("\n{}", yaml);
   } else {
-    AtomicFile file(a.output);
-    {
-      std::ofstream out(file.temp_path());
-      out << yaml;
-      if (!out.flush()) throw RuntimeError("cannot write " + a.output);
-    }
-    file.commit();
+    write_text_atomically(a.output, yaml);
     fmt::print("{}\n", a.output);
   }
   return 0;

@@ -15,9 +15,8 @@
 //     repeats: 1                         # independent seeds per rung (1..100)
 //     cache_dir: ""                      # reference cache; "" = default_reference_cache_dir()
 //
-// The section is removed from the YAML tree before the rest is parsed as a render config.
+// The rest of the file is parsed as a render config, to which `bench` is one more valid key.
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 
@@ -51,13 +50,13 @@ void check_increasing(const ConfigNode& n, const std::vector<T>& v) {
 
 // A map keyed by method names that must all be among `methods`.
 void check_method_map(const ConfigNode& n, const std::vector<RenderMethod>& methods) {
-  n.expect_keys({"pathtrace", "ellipsoidal"});
   for (const char* key : {"pathtrace", "ellipsoidal"}) {
     if (!n.has(key)) continue;
     const RenderMethod m = method_from(n, key);
     if (std::find(methods.begin(), methods.end(), m) == methods.end())
       n.child(key).fail(fmt::format("'{}' is not in bench.methods", key));
   }
+  n.reject_unread_keys();
 }
 
 }  // namespace
@@ -67,8 +66,6 @@ const char* to_string(BudgetKind kind) {
 }
 
 BenchSettings parse_bench_settings(const ConfigNode& bench) {
-  bench.expect_keys(
-      {"methods", "ladder", "time_ladder", "pass_samples", "reference", "repeats", "cache_dir"});
   BenchSettings s;
 
   std::vector<RenderMethod> methods{RenderMethod::Pathtrace, RenderMethod::Ellipsoidal};
@@ -113,7 +110,6 @@ BenchSettings parse_bench_settings(const ConfigNode& bench) {
   }
 
   const ConfigNode ref = bench.child("reference");
-  ref.expect_keys({"method", "samples"});
   s.reference_method = method_from(
       ref.child("method"), ref.get_choice("method", "ellipsoidal", {"ellipsoidal", "pathtrace"}));
   s.reference_samples = ref.get_int("samples", 0, 0, 1LL << 40);
@@ -125,23 +121,21 @@ BenchSettings parse_bench_settings(const ConfigNode& bench) {
       if (l.method == s.reference_method && !l.samples.empty()) top = l.samples.back();
     s.reference_samples = 8 * top;
   }
+  ref.reject_unread_keys();
   s.repeats = int(bench.get_int("repeats", 1, 1, 100));
   s.cache_dir = bench.get_path("cache_dir", {});
+  bench.reject_unread_keys();
   return s;
 }
 
 BenchConfig load_bench_config(const std::filesystem::path& path,
                               const std::vector<std::string>& overrides) {
-  auto doc = ConfigDocument::load_file(path);
-  for (const auto& o : overrides) doc->apply_override(o);
+  auto doc = ConfigDocument::load_file(path, overrides);
   const ConfigNode root = ConfigNode::root(doc);
-  // Parse the bench section first, then take it out of the tree so that parse_render_config sees
-  // an ordinary render config. yaml-cpp nodes are references into one shared tree: removing
-  // through a copy of the root removes the key from the document itself.
+  // The bench section is parsed first: asking for it makes `bench` a valid top-level key of the
+  // render config that follows (config_node.h), so the rest parses as an ordinary render config.
   BenchConfig c;
   c.bench = parse_bench_settings(root.child("bench"));
-  YAML::Node tree = doc->root();
-  tree.remove("bench");
   c.render = parse_render_config(root);
   c.name = path.stem().string();
   return c;

@@ -7,11 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "ellipsis/core/error.h"
-#include "ellipsis/io/atomic_file.h"
+#include "ellipsis/io/png_canvas.h"
 #include "ellipsis/bench/speed_bench.h"
 
 namespace ellipsis {
@@ -169,15 +167,7 @@ void write_speed_plot(const BenchReport& report, const std::filesystem::path& pa
   const int ry = std::max(0, kTop + (ph - rotated.rows) / 2);
   if (ry + rotated.rows <= kH) rotated.copyTo(img(cv::Rect(6, ry, rotated.cols, rotated.rows)));
 
-  AtomicFile af(path);
-  bool ok = false;
-  try {
-    ok = cv::imwrite(af.temp_path().string(), img);
-  } catch (const cv::Exception& e) {
-    throw RuntimeError(fmt::format("cannot write plot '{}': {}", path.string(), e.what()));
-  }
-  if (!ok) throw RuntimeError(fmt::format("cannot write plot '{}'", path.string()));
-  af.commit();
+  write_png_canvas(img, path, "plot");
 }
 
 }  // namespace ellipsis

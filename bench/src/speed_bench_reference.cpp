@@ -109,15 +109,10 @@ void store(const BenchReference& r, const std::string& identity,
   }
   std::filesystem::path side = file;
   side.replace_extension(".yaml");
-  AtomicFile af(side);
-  std::ofstream out(af.temp_path());
-  out << "# ellipsis bench reference: " << to_string(r.method) << ", " << r.samples
-      << " samples, estimated relative L2 error " << fmt::format("{:.3e}", r.rel_l2_error)
-      << ", rendered in " << fmt::format("{:.1f}", r.seconds) << " s\n"
-      << identity;
-  out.close();
-  if (!out) throw RuntimeError(fmt::format("cannot write '{}'", side.string()));
-  af.commit();
+  write_text_atomically(side, fmt::format("# ellipsis bench reference: {}, {} samples, estimated "
+                                          "relative L2 error {:.3e}, rendered in {:.1f} s\n{}",
+                                          to_string(r.method), r.samples, r.rel_l2_error,
+                                          r.seconds, identity));
 }
 
 }  // namespace

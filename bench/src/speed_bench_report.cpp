@@ -16,17 +16,6 @@ namespace ellipsis {
 
 namespace {
 
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  AtomicFile af(path);
-  {
-    std::ofstream out(af.temp_path(), std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) throw RuntimeError(fmt::format("cannot write '{}'", path.string()));
-  }
-  af.commit();
-}
-
 std::vector<RenderMethod> methods_of(const BenchReport& r) {
   std::vector<RenderMethod> out;
   for (const auto& run : r.runs)
@@ -76,7 +65,7 @@ void write_results_csv(const BenchReport& report, const std::filesystem::path& p
                        to_string(r.method), r.budget, r.seconds, r.samples, r.rel_l2, r.max_bin,
                        to_string(r.kind), r.repeats, r.rel_l2_corrected, r.rel_sum, r.seconds_scene,
                        r.threads, r.triangles, report.reference.rel_l2_error);
-  write_text(path, out.str());
+  write_text_atomically(path, out.str());
 }
 
 void write_summary_md(const BenchReport& report, const std::filesystem::path& path) {
@@ -189,7 +178,7 @@ void write_summary_md(const BenchReport& report, const std::filesystem::path& pa
                      to_string(r.method), r.budget, to_string(r.kind), r.seconds, r.samples,
                      r.rel_l2, r.max_bin, r.rel_sum);
   o << "\n";
-  write_text(path, o.str());
+  write_text_atomically(path, o.str());
 }
 
 std::vector<std::filesystem::path> write_bench_outputs(const BenchReport& report,

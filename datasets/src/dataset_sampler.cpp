@@ -26,7 +26,6 @@ Range get_range(const ConfigNode& n, std::string_view key, Range fallback, doubl
 }
 
 LibraryEntry parse_entry(const ConfigNode& n) {
-  n.expect_keys({"shape", "size", "mesh", "text", "tessellation", "weight"});
   LibraryEntry e;
   ObjectConfig& o = e.shape;
   o.where = n.location();
@@ -62,6 +61,7 @@ LibraryEntry parse_entry(const ConfigNode& n) {
   parse_tessellation(n, o);
   // weight (default 1): relative probability of drawing this entry.
   e.weight = n.get_double("weight", 1.0, 0.0, 1e9);
+  n.reject_unread_keys();
   return e;
 }
 
@@ -78,7 +78,6 @@ LibraryEntry library_entry(ShapeKind kind, std::vector<double> size, int tessell
 // `fallback` supplies the defaults: the built-in prior for objects, the objects' prior (with
 // count [0, 0], small dark procedural shapes) for distractors.
 ObjectPrior parse_prior(const ConfigNode& n, const ObjectPrior& fallback, long long max_count_lo) {
-  n.expect_keys({"library", "count", "size", "albedo", "depth", "lateral", "rotation"});
   ObjectPrior p = fallback;
   const ConfigNode lib = n.child("library");
   if (lib.defined()) {
@@ -98,10 +97,11 @@ ObjectPrior parse_prior(const ConfigNode& n, const ObjectPrior& fallback, long l
   p.depth = get_range(n, "depth", fallback.depth, 0.0, 1e3);
   p.lateral = get_range(n, "lateral", fallback.lateral, -1e3, 1e3);
   const ConfigNode rot = n.child("rotation");
-  rot.expect_keys({"x", "y", "z"});
   p.rotation[0] = get_range(rot, "x", fallback.rotation[0], -360, 360);
   p.rotation[1] = get_range(rot, "y", fallback.rotation[1], -360, 360);
   p.rotation[2] = get_range(rot, "z", fallback.rotation[2], -360, 360);
+  rot.reject_unread_keys();
+  n.reject_unread_keys();
   return p;
 }
 
@@ -177,7 +177,6 @@ std::array<double, 2> path_length_bounds(const RenderConfig& c, const std::array
 }
 
 DatasetConfig parse_dataset_config(const ConfigNode& root) {
-  root.expect_keys({"seed", "objects", "distractors", "base", "max_attempts", "sensor"});
   DatasetConfig d;
   d.source = root.document().name();
   // seed (default 0): with the scene index, the only source of randomness.
@@ -214,7 +213,6 @@ DatasetConfig parse_dataset_config(const ConfigNode& root) {
   // sensor (optional): ranges of the SPAD parameters, peak [100, 1000] counts (log-uniform),
   // ambient [0, 1] counts per bin, fwhm [0.015, 0.025] m (SensorPrior).
   const ConfigNode sn = root.child("sensor");
-  sn.expect_keys({"peak", "ambient", "fwhm"});
   if (sn.defined()) {
     d.sensor.enabled = true;
     d.sensor.peak = get_range(sn, "peak", d.sensor.peak, 1e-3, 1e12);
@@ -223,13 +221,14 @@ DatasetConfig parse_dataset_config(const ConfigNode& root) {
     if (d.base.sensor.temporal_response.shape == ResponseShape::File)
       sn.fail("a drawn fwhm needs base.sensor.temporal_response.shape gaussian or gaussian_exp");
   }
+  sn.reject_unread_keys();
+  root.reject_unread_keys();
   return d;
 }
 
 DatasetConfig load_dataset_config(const std::filesystem::path& path,
                                   const std::vector<std::string>& overrides) {
-  auto doc = ConfigDocument::load_file(path);
-  for (const auto& o : overrides) doc->apply_override(o);
+  auto doc = ConfigDocument::load_file(path, overrides);
   return parse_dataset_config(ConfigNode::root(doc));
 }
 

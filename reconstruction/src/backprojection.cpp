@@ -1,8 +1,5 @@
 #include "ellipsis/recon/backprojection.h"
 
-#include <tbb/blocked_range2d.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -10,12 +7,12 @@
 
 #include "backprojection_kernel.h"
 #include "backprojection_pairs.h"
+#include "column_tiles.h"
 #include "ellipsis/core/error.h"
 
 namespace ellipsis {
 
 void parse_volume_grid_options(const ConfigNode& node, VolumeGridOptions& opts) {
-  node.expect_keys({"resolution", "x", "y", "z"});
   const std::array<long long, 3> res = node.get_ints<3>(
       "resolution", {opts.resolution[0], opts.resolution[1], opts.resolution[2]}, 1, 4096);
   for (int i = 0; i < 3; ++i) opts.resolution[i] = int(res[i]);
@@ -26,6 +23,7 @@ void parse_volume_grid_options(const ConfigNode& node, VolumeGridOptions& opts) 
     const std::array<double, 2> r = node.get_doubles<2>(key, {0.0, 0.0});
     if (r[1] < r[0]) node.child(key).fail("range [lo, hi] needs lo <= hi");
   }
+  node.reject_unread_keys();
 }
 
 namespace {
@@ -64,23 +62,14 @@ Volume make_volume_grid(const Capture& capture, const VolumeGridOptions& opts) {
 }
 
 void parse_backprojection_options(const ConfigNode& node, BackprojectionOptions& opts) {
-  node.expect_keys({"falloff", "antialias"});
   opts.antialias = node.get_bool("antialias", opts.antialias);
   const std::string fallback = opts.falloff == Falloff::None ? "none"
                                : opts.falloff == Falloff::R2 ? "r2"
                                                              : "r4";
   const std::string f = node.get_choice("falloff", fallback, {"none", "r2", "r4"});
   opts.falloff = f == "none" ? Falloff::None : f == "r2" ? Falloff::R2 : Falloff::R4;
+  node.reject_unread_keys();
 }
-
-namespace {
-
-// Voxel columns are processed in tiles so that one scan point's histogram (a few KB) stays in
-// L1 while it is backprojected into every column of the tile, and a tile's accumulators
-// (kTile^2 * nz floats) stay in L1/L2 too; each histogram is read once per tile.
-constexpr int kTile = 8;
-
-}  // namespace
 
 int antialias_window(const Capture& capture, const BackprojectionOptions& opts,
                      const Volume& volume) {
@@ -155,34 +144,9 @@ void backproject(const Capture& capture, const BackprojectionOptions& opts, Volu
   kernel.inv_dt = inv_dt;
   kernel.falloff = opts.falloff == Falloff::R4 ? 4 : opts.falloff == Falloff::R2 ? 2 : 0;
 
-  const int tiles_x = (volume.nx() + kTile - 1) / kTile;
-  const int tiles_y = (volume.ny() + kTile - 1) / kTile;
-  tbb::parallel_for(
-      tbb::blocked_range2d<int>(0, tiles_x, 1, 0, tiles_y, 1),
-      [&](const tbb::blocked_range2d<int>& range) {
-        std::vector<float> acc(std::size_t(kTile) * kTile * nz_padded);
-        float cx[kTile * kTile], cy[kTile * kTile];
-        int ix_of[kTile * kTile], iy_of[kTile * kTile];
-        for (int tx = range.rows().begin(); tx != range.rows().end(); ++tx) {
-          for (int ty = range.cols().begin(); ty != range.cols().end(); ++ty) {
-            int columns = 0;
-            for (int ix = tx * kTile; ix < std::min(volume.nx(), (tx + 1) * kTile); ++ix) {
-              for (int iy = ty * kTile; iy < std::min(volume.ny(), (ty + 1) * kTile); ++iy) {
-                cx[columns] = float(volume.x[ix]);
-                cy[columns] = float(volume.y[iy]);
-                ix_of[columns] = ix;
-                iy_of[columns] = iy;
-                ++columns;
-              }
-            }
-            std::fill(acc.begin(), acc.end(), 0.0f);
-            detail::backproject_tile(kernel, columns, cx, cy, 0, points, acc.data());
-            for (int c = 0; c < columns; ++c) {
-              float* out = volume.data.data() + volume.index(ix_of[c], iy_of[c], 0);
-              for (int iz = 0; iz < nz; ++iz) out[iz] += acc[std::size_t(c) * nz_padded + iz];
-            }
-          }
-        }
+  detail::backproject_column_tiles(
+      volume, nz_padded, [&](int columns, const float* cx, const float* cy, float* acc) {
+        detail::backproject_tile(kernel, columns, cx, cy, 0, points, acc);
       });
 }
 

@@ -6,18 +6,16 @@
 // the result does not depend on the thread count).
 #include "backprojection_pairs.h"
 
-#include <tbb/blocked_range2d.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include "column_tiles.h"
 
 namespace ellipsis::detail {
 
 namespace {
 
-constexpr int kTile = 8;                 // voxel columns per tile side (accumulators in L1/L2)
 constexpr std::size_t kPairBlock = 256;  // pairs whose densities are held at once
 
 struct PairGeometry {
@@ -63,8 +61,6 @@ void backproject_pairs(const Capture& capture, const BackprojectionOptions& opts
   const float inv_dt = float(1.0 / capture.delta_t);
   const int falloff = opts.falloff == Falloff::R4 ? 4 : opts.falloff == Falloff::R2 ? 2 : 0;
   const std::vector<float> z(volume.z.begin(), volume.z.end());
-  const int tiles_x = (volume.nx() + kTile - 1) / kTile;
-  const int tiles_y = (volume.ny() + kTile - 1) / kTile;
 
   std::vector<float> P(kPairBlock * padded);
   std::vector<PairGeometry> geo(kPairBlock);
@@ -85,9 +81,7 @@ void backproject_pairs(const Capture& capture, const BackprojectionOptions& opts
       }
       const Vec3& s = capture.grid_xyz[capture.sensor_of_pair(p)];
       const Vec3& l = capture.confocal() ? s : capture.laser_grid_xyz[capture.laser_of_pair(p)];
-      double legs = 0.0;
-      if (capture.t_accounts_first_and_last_bounces)
-        legs = (capture.laser_xyz - l).norm() + (s - capture.sensor_xyz).norm();
+      const double legs = capture.t_accounts_first_and_last_bounces ? capture.device_legs(p) : 0.0;
       geo[q] = {float(l.x()),
                 float(l.y()),
                 float(l.z()),
@@ -96,34 +90,12 @@ void backproject_pairs(const Capture& capture, const BackprojectionOptions& opts
                 float(s.z()),
                 float(legs - capture.t_start)};
     }
-    tbb::parallel_for(
-        tbb::blocked_range2d<int>(0, tiles_x, 1, 0, tiles_y, 1),
-        [&](const tbb::blocked_range2d<int>& range) {
-          std::vector<float> acc(std::size_t(kTile) * kTile * nz);
-          float cx[kTile * kTile], cy[kTile * kTile];
-          int ix_of[kTile * kTile], iy_of[kTile * kTile];
-          for (int tx = range.rows().begin(); tx != range.rows().end(); ++tx)
-            for (int ty = range.cols().begin(); ty != range.cols().end(); ++ty) {
-              int columns = 0;
-              for (int ix = tx * kTile; ix < std::min(volume.nx(), (tx + 1) * kTile); ++ix)
-                for (int iy = ty * kTile; iy < std::min(volume.ny(), (ty + 1) * kTile); ++iy) {
-                  cx[columns] = float(volume.x[ix]);
-                  cy[columns] = float(volume.y[iy]);
-                  ix_of[columns] = ix;
-                  iy_of[columns] = iy;
-                  ++columns;
-                }
-              std::fill(acc.begin(), acc.end(), 0.0f);
-              auto run = falloff == 4   ? tile_pairs<4>
-                         : falloff == 2 ? tile_pairs<2>
-                                        : tile_pairs<0>;
-              run(P.data(), padded, geo.data(), n, z.data(), nz, inv_dt, columns, cx, cy,
-                  acc.data());
-              for (int c = 0; c < columns; ++c) {
-                float* out = volume.data.data() + volume.index(ix_of[c], iy_of[c], 0);
-                for (int iz = 0; iz < nz; ++iz) out[iz] += acc[std::size_t(c) * nz + iz];
-              }
-            }
+    auto run = falloff == 4   ? tile_pairs<4>
+               : falloff == 2 ? tile_pairs<2>
+                              : tile_pairs<0>;
+    backproject_column_tiles(
+        volume, nz, [&](int columns, const float* cx, const float* cy, float* acc) {
+          run(P.data(), padded, geo.data(), n, z.data(), nz, inv_dt, columns, cx, cy, acc);
         });
   }
 }

@@ -6,11 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "ellipsis/core/error.h"
-#include "ellipsis/io/atomic_file.h"
+#include "ellipsis/io/png_canvas.h"
 #include "ellipsis/recon/dataset_evaluation.h"
 
 namespace ellipsis {
@@ -112,15 +110,7 @@ void write_dataset_evaluation_plot(const DatasetEvaluation& ev, const std::files
   put(img, fmt::format("{} scenes", ev.scenes.size()), {kLeft + pw + 16, kTop + 20 * int(nm) + 24},
       0.4);
 
-  AtomicFile af(path);
-  bool ok = false;
-  try {
-    ok = cv::imwrite(af.temp_path().string(), img);
-  } catch (const cv::Exception& e) {
-    throw RuntimeError(fmt::format("cannot write plot '{}': {}", path.string(), e.what()));
-  }
-  if (!ok) throw RuntimeError(fmt::format("cannot write plot '{}'", path.string()));
-  af.commit();
+  write_png_canvas(img, path, "plot");
 }
 
 }  // namespace ellipsis

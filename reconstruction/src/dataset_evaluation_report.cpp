@@ -13,17 +13,6 @@ namespace ellipsis {
 
 namespace {
 
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  AtomicFile af(path);
-  {
-    std::ofstream out(af.temp_path(), std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) throw RuntimeError(fmt::format("cannot write '{}'", path.string()));
-  }
-  af.commit();
-}
-
 // A JSON string literal (quotes, backslashes and control characters escaped).
 std::string quoted(const std::string& s) {
   std::string out = "\"";
@@ -153,9 +142,9 @@ std::vector<std::filesystem::path> write_dataset_evaluation(const DatasetEvaluat
                                                             const std::filesystem::path& dir) {
   const std::vector<std::filesystem::path> paths{dir / "evaluation.json", dir / "evaluation.csv",
                                                  dir / "summary.md", dir / "evaluation.png"};
-  write_text(paths[0], dataset_evaluation_json(ev));
-  write_text(paths[1], dataset_evaluation_csv(ev));
-  write_text(paths[2], dataset_evaluation_markdown(ev));
+  write_text_atomically(paths[0], dataset_evaluation_json(ev));
+  write_text_atomically(paths[1], dataset_evaluation_csv(ev));
+  write_text_atomically(paths[2], dataset_evaluation_markdown(ev));
   write_dataset_evaluation_plot(ev, paths[3]);
   return paths;
 }

@@ -18,11 +18,11 @@ FkOptions default_fk_options(const std::string& /*source_format*/) {
 }
 
 void parse_fk_options(const ConfigNode& node, FkOptions& opts) {
-  node.expect_keys({"falloff", "end_taper"});
   const std::string f =
       node.get_choice("falloff", depth_weight_name(opts.falloff), {"none", "z2", "z4"});
   opts.falloff = parse_depth_weight(f);
   opts.end_taper = node.get_double("end_taper", opts.end_taper, 0.0, 0.5);
+  node.reject_unread_keys();
 }
 
 namespace {

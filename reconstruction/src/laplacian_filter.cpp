@@ -9,11 +9,11 @@
 namespace ellipsis {
 
 void parse_laplacian_filter_options(const ConfigNode& node, LaplacianFilterOptions& opts) {
-  node.expect_keys({"filter", "sigma"});
   const std::string fallback = opts.kind == FilterKind::Laplacian ? "laplacian" : "log";
   const std::string kind = node.get_choice("filter", fallback, {"laplacian", "log"});
   opts.kind = kind == "laplacian" ? FilterKind::Laplacian : FilterKind::LaplacianOfGaussian;
   opts.sigma = node.get_double("sigma", opts.sigma, 0.25, 16.0);
+  node.reject_unread_keys();
 }
 
 namespace {

@@ -25,11 +25,11 @@ LctOptions default_lct_options(const std::string& source_format) {
 }
 
 void parse_lct_options(const ConfigNode& node, LctOptions& opts) {
-  node.expect_keys({"falloff", "snr"});
   const std::string f =
       node.get_choice("falloff", depth_weight_name(opts.falloff), {"none", "z2", "z4"});
   opts.falloff = parse_depth_weight(f);
   opts.snr = node.get_double("snr", opts.snr, 1e-12, 1e12);
+  node.reject_unread_keys();
 }
 
 namespace {

@@ -19,18 +19,61 @@ PhasorOptions default_phasor_options(const std::string& /*source_format*/) {
 }
 
 void parse_phasor_options(const ConfigNode& node, PhasorOptions& opts) {
-  node.expect_keys({"wavelength", "cycles", "band_threshold", "falloff"});
   opts.wavelength = node.get_double("wavelength", opts.wavelength, 0.0, 1e3);
   opts.cycles = node.get_double("cycles", opts.cycles, 0.1, 1e3);
   opts.band_threshold = node.get_double("band_threshold", opts.band_threshold, 1e-9, 0.999);
   const std::string f =
       node.get_choice("falloff", depth_weight_name(opts.falloff), {"none", "z2", "z4"});
   opts.falloff = parse_depth_weight(f);
+  node.reject_unread_keys();
 }
 
 double phasor_wavelength(const PhasorOptions& opts, const ConfocalLayout& layout) {
   return opts.wavelength > 0.0 ? opts.wavelength : 4.0 * std::max(layout.dx, layout.dy);
 }
+
+namespace detail {
+
+PhasorBand phasor_band(const PhasorOptions& opts, const ConfocalLayout& unpadded,
+                       const std::function<ConfocalLayout(int)>& padded) {
+  PhasorBand b;
+  b.lambda = phasor_wavelength(opts, unpadded);
+  const double sigma = opts.cycles * b.lambda / 6.0;
+  b.layout = padded(unpadded.j1 + int(std::ceil(6.0 * sigma / unpadded.dt)) + 1);
+  const int K = b.layout.m;
+  const double pi = std::numbers::pi;
+  const double f0 = 1.0 / b.lambda;
+  b.df = 1.0 / (K * b.layout.dt);
+  for (int q = 1; q <= K / 2; ++q) {
+    const double d = q * b.df - f0;
+    const double g = std::exp(-2.0 * pi * pi * sigma * sigma * d * d);  // P-hat / its peak
+    if (g >= opts.band_threshold) b.q.push_back(q), b.gain.push_back(g);
+  }
+  if (b.q.empty() || f0 >= 0.5 / b.layout.dt)
+    throw InputError("--method pf: pf.wavelength " + std::to_string(b.lambda) +
+                     " m is not resolved by the capture's bins (needs > 2 bin widths)");
+  return b;
+}
+
+void phasor_wall_fields(const PhasorBand& pb, const fft::cfloat* spec, fft::cfloat* field) {
+  const ConfocalLayout& L = pb.layout;
+  const int nx = L.nx, ny = L.ny, px = 2 * nx, py = 2 * ny, kc = L.m / 2 + 1;
+  const int nq = int(pb.q.size());
+  const double pi = std::numbers::pi;
+  const std::size_t plane = std::size_t(px) * py;
+  tbb::parallel_for(0, nq, [&](int b) {
+    fft::cfloat* F = field + b * plane;
+    std::fill(F, F + plane, fft::cfloat{});
+    const std::complex<float> shift(std::polar(pb.gain[b], -pi * pb.q[b] * pb.df * L.dt));
+    for (int ix = 0; ix < nx; ++ix)
+      for (int iy = 0; iy < ny; ++iy)
+        F[std::size_t(ix) * py + iy] = shift * spec[(std::size_t(ix) * ny + iy) * kc + pb.q[b]];
+  });
+  fft::dft({{px, py, py}, {py, 1, 1}}, {{nq, std::ptrdiff_t(plane), std::ptrdiff_t(plane)}},
+           fft::Direction::Forward, field, field);
+}
+
+}  // namespace detail
 
 namespace {
 
@@ -74,28 +117,16 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void accumulate_plan
 Volume phasor_reconstruct(const Capture& prepared, const PhasorOptions& opts) {
   // Single-laser and exhaustive captures: the original non-confocal formulation.
   if (!prepared.confocal()) return detail::phasor_reconstruct_pairs(prepared, opts);
-  const ConfocalLayout L0 = confocal_layout(prepared, "pf");
-  const double lambda = phasor_wavelength(opts, L0);
-  const double sigma = opts.cycles * lambda / 6.0;
-  // Time padding so that the circular convolution with P does not wrap (P spans +-3 sigma).
-  const ConfocalLayout L =
-      confocal_layout(prepared, "pf", L0.j1 + int(std::ceil(6.0 * sigma / L0.dt)) + 1);
+  // 1. Frequencies f_q = q / (K dt) (cycles per metre of path) inside P's band.
+  const detail::PhasorBand pb =
+      detail::phasor_band(opts, confocal_layout(prepared, "pf"),
+                          [&](int m) { return confocal_layout(prepared, "pf", m); });
+  const ConfocalLayout& L = pb.layout;
+  const std::vector<int>& band = pb.q;
+  const double df = pb.df;
   const int nx = L.nx, ny = L.ny, K = L.m, px = 2 * nx, py = 2 * ny;
   const int nz = L.j1 - L.j0;
   const double pi = std::numbers::pi;
-
-  // 1. Frequencies f_q = q / (K dt) (cycles per metre of path) inside P's band.
-  const double f0 = 1.0 / lambda, df = 1.0 / (K * L.dt);
-  std::vector<int> band;
-  std::vector<double> gain;
-  for (int q = 1; q <= K / 2; ++q) {
-    const double d = q * df - f0;
-    const double g = std::exp(-2.0 * pi * pi * sigma * sigma * d * d);  // P-hat / its peak
-    if (g >= opts.band_threshold) band.push_back(q), gain.push_back(g);
-  }
-  if (band.empty() || f0 >= 0.5 / L.dt)
-    throw InputError("--method pf: pf.wavelength " + std::to_string(lambda) +
-                     " m is not resolved by the capture's bins (needs > 2 bin widths)");
   const int nq = int(band.size());
 
   // Time spectra of the (weighted) histograms.
@@ -112,20 +143,10 @@ Volume phasor_reconstruct(const Capture& prepared, const PhasorOptions& opts) {
   });
   fft::r2c({{K, 1, 1}}, {{nx * ny, K, kc}}, hist.data(), spec.data());
 
-  // The wall fields A_q(x') = P-hat(f_q) exp(-i pi f_q dt) H-hat(x', f_q) (bin j's centre lies at
-  // (j + 0.5) dt), zero-padded to 2nx x 2ny, and their 2-D FFTs.
+  // The wall fields A_q(x'), zero-padded, and their 2-D FFTs.
   const std::size_t plane = std::size_t(px) * py;
   fft::Buffer<fft::cfloat> field(std::size_t(nq) * plane);
-  tbb::parallel_for(0, nq, [&](int b) {
-    fft::cfloat* F = field.data() + b * plane;
-    std::fill(F, F + plane, fft::cfloat{});
-    const std::complex<float> shift(std::polar(gain[b], -pi * band[b] * df * L.dt));
-    for (int ix = 0; ix < nx; ++ix)
-      for (int iy = 0; iy < ny; ++iy)
-        F[std::size_t(ix) * py + iy] = shift * spec[(std::size_t(ix) * ny + iy) * kc + band[b]];
-  });
-  fft::dft({{px, py, py}, {py, 1, 1}}, {{nq, std::ptrdiff_t(plane), std::ptrdiff_t(plane)}},
-           fft::Direction::Forward, field.data(), field.data());
+  detail::phasor_wall_fields(pb, spec.data(), field.data());
 
   // 2-3. Angular-spectrum propagation to every depth plane, summed over frequencies:
   // U(kx, ky, z) = sum_q A_q(kx, ky) exp(i z kappa_q), kappa_q = sqrt(K_q^2 - |2 pi u|^2),

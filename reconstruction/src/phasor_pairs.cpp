@@ -38,28 +38,16 @@ constexpr int kPlaneBlock = 32;
 }  // namespace
 
 Volume phasor_reconstruct_pairs(const Capture& prepared, const PhasorOptions& opts) {
-  const ConfocalLayout L0 = sensor_grid_layout(prepared, "pf");
-  const double lambda = phasor_wavelength(opts, L0);
-  const double sigma = opts.cycles * lambda / 6.0;
-  // Time padding so that the circular convolution with P does not wrap (P spans +-3 sigma).
-  const ConfocalLayout L =
-      sensor_grid_layout(prepared, "pf", L0.j1 + int(std::ceil(6.0 * sigma / L0.dt)) + 1);
+  // Frequencies f_q = q / (K dt) (cycles per metre of path) inside P's band.
+  const PhasorBand pb = phasor_band(opts, sensor_grid_layout(prepared, "pf"), [&](int m) {
+    return sensor_grid_layout(prepared, "pf", m);
+  });
+  const ConfocalLayout& L = pb.layout;
+  const std::vector<int>& band = pb.q;
+  const double df = pb.df;
   const int nx = L.nx, ny = L.ny, K = L.m, px = 2 * nx, py = 2 * ny;
   const int nz = L.j1 - L.j0;
   const double pi = std::numbers::pi;
-
-  // Frequencies f_q = q / (K dt) (cycles per metre of path) inside P's band.
-  const double f0 = 1.0 / lambda, df = 1.0 / (K * L.dt);
-  std::vector<int> band;
-  std::vector<double> gain;
-  for (int q = 1; q <= K / 2; ++q) {
-    const double d = q * df - f0;
-    const double g = std::exp(-2.0 * pi * pi * sigma * sigma * d * d);  // P-hat / its peak
-    if (g >= opts.band_threshold) band.push_back(q), gain.push_back(g);
-  }
-  if (band.empty() || f0 >= 0.5 / L.dt)
-    throw InputError("--method pf: pf.wavelength " + std::to_string(lambda) +
-                     " m is not resolved by the capture's bins (needs > 2 bin widths)");
   const int nq = int(band.size());
 
   Volume V = make_layout_volume(L);  // depths z = (j + 0.5) dt / 2, as for confocal captures
@@ -87,18 +75,8 @@ Volume phasor_reconstruct_pairs(const Capture& prepared, const PhasorOptions& op
       }
     });
     fft::r2c({{K, 1, 1}}, {{int(S), K, kc}}, hist.data(), spec.data());
-    // Wall fields A_q = P-hat(f_q) exp(-i pi f_q dt) H-hat(f_q) (bin j's centre lies at
-    // (j + 0.5) dt), zero-padded to 2nx x 2ny, and their 2-D FFTs.
-    tbb::parallel_for(0, nq, [&](int b) {
-      fft::cfloat* F = field.data() + b * plane;
-      std::fill(F, F + plane, fft::cfloat{});
-      const std::complex<float> shift(std::polar(gain[b], -pi * band[b] * df * L.dt));
-      for (int ix = 0; ix < nx; ++ix)
-        for (int iy = 0; iy < ny; ++iy)
-          F[std::size_t(ix) * py + iy] = shift * spec[(std::size_t(ix) * ny + iy) * kc + band[b]];
-    });
-    fft::dft({{px, py, py}, {py, 1, 1}}, {{nq, std::ptrdiff_t(plane), std::ptrdiff_t(plane)}},
-             fft::Direction::Forward, field.data(), field.data());
+    // Wall fields A_q (phasor.cpp), zero-padded, and their 2-D FFTs.
+    phasor_wall_fields(pb, spec.data(), field.data());
 
     for (int b = 0; b < nq; ++b) {
       const double f = band[b] * df, lam = 1.0 / f, Kq = 2.0 * pi * f;

@@ -1,7 +1,6 @@
 // Photon-count preprocessing (preprocess.h step 0): the Coates pile-up correction and the
 // background subtraction from the pre-signal bins.
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -21,19 +20,7 @@ constexpr double kGuardFraction = 0.2;  // the window stops this share of its le
 }  // namespace
 
 std::optional<RecordedSensor> recorded_sensor(const Capture& capture) {
-  if (capture.scene_info.empty()) return std::nullopt;
-  try {
-    const YAML::Node info = YAML::Load(capture.scene_info);
-    const YAML::Node s = info.IsMap() ? info["sensor"] : YAML::Node();
-    if (!s || !s.IsMap() || !s["model"] || s["model"].as<std::string>() != "spad")
-      return std::nullopt;
-    RecordedSensor r;
-    r.per_pulse = s["dead_time"] && s["dead_time"].as<double>() > 0;
-    if (s["derived"] && s["derived"]["pulses"]) r.pulses = s["derived"]["pulses"].as<double>();
-    return r;
-  } catch (const YAML::Exception&) {
-    return std::nullopt;  // not ours: no recorded sensor
-  }
+  return stored_sensor(capture.scene_info);
 }
 
 void correct_pileup(Capture& capture, double pulses) {

@@ -26,9 +26,6 @@ PreprocessOptions default_preprocess_options(const std::string& source_format) {
 }
 
 void parse_preprocess_options(const ConfigNode& node, PreprocessOptions& opts) {
-  node.expect_keys({"device_legs", "direct_bins", "direct_path", "bin_sum", "t_min", "t_max",
-                    "max_bins", "scan_crop", "pileup", "pulses", "background",
-                    "background_window"});
   const std::string legs_default = opts.device_legs == DeviceLegs::Auto     ? "auto"
                                    : opts.device_legs == DeviceLegs::Remove ? "remove"
                                                                             : "keep";
@@ -57,6 +54,7 @@ void parse_preprocess_options(const ConfigNode& node, PreprocessOptions& opts) {
   // background (auto): pre-signal mean subtraction over background_window ([0, 0]: automatic).
   opts.background = step("background", opts.background);
   opts.background_window = node.get_doubles<2>("background_window", opts.background_window);
+  node.reject_unread_keys();
 }
 
 void remove_device_legs(Capture& capture) {

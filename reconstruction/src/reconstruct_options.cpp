@@ -52,7 +52,6 @@ ReconstructionOptions default_reconstruction_options(Method method,
 
 void parse_reconstruction_options(const ConfigNode& root, ReconstructionOptions& opts) {
   // One section per option struct (method sections: bp, fbp, lct, fk, pf).
-  root.expect_keys({"preprocess", "volume", "bp", "fbp", "lct", "fk", "pf"});
   parse_preprocess_options(root.child("preprocess"), opts.preprocess);
   parse_volume_grid_options(root.child("volume"), opts.volume);
   parse_backprojection_options(root.child("bp"), opts.bp);
@@ -60,6 +59,7 @@ void parse_reconstruction_options(const ConfigNode& root, ReconstructionOptions&
   parse_lct_options(root.child("lct"), opts.lct);
   parse_fk_options(root.child("fk"), opts.fk);
   parse_phasor_options(root.child("pf"), opts.pf);
+  root.reject_unread_keys();
 }
 
 ReconstructionOptions reconstruction_options_from_sets(const std::vector<std::string>& sets,

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +16,15 @@ struct CliResult {
   int status = -1;
   std::string out, err;
 };
+
+// An empty directory `<temp>/<stem><pid>` (removed first if a previous run left it).
+inline std::filesystem::path fresh_temp_dir(const std::string& stem) {
+  const std::filesystem::path d =
+      std::filesystem::temp_directory_path() / (stem + std::to_string(getpid()));
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
 
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p);

@@ -16,13 +16,7 @@ namespace fs = std::filesystem;
 using test::run_ellipsis;
 using test::slurp;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("ellipsis_cli_bench_" + name + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return test::fresh_temp_dir("ellipsis_cli_bench_" + name); }
 
 TEST(CliBench, TinySceneWritesResultsAndReusesItsReference) {
   const fs::path d = fresh_dir("tiny");

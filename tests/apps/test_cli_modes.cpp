@@ -20,13 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_ellipsis;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("ellipsis_modes_" + name + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return test::fresh_temp_dir("ellipsis_modes_" + name); }
 
 const char* kQuad =
     "scene: {objects: [{shape: quad, size: [0.4, 0.4], position: [0.05, 0, 0.5], rotation: [20, 0, "

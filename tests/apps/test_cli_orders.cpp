@@ -18,12 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_ellipsis;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("ellipsis_cli_" + name + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return test::fresh_temp_dir("ellipsis_cli_" + name); }
 
 std::set<std::string> root_keys(const fs::path& p) {
   std::set<std::string> keys;

@@ -19,13 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_ellipsis;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("ellipsis_cli_sensor_" + name + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return test::fresh_temp_dir("ellipsis_cli_sensor_" + name); }
 
 const char* kScene =
     "scene:\n"

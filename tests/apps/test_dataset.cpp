@@ -30,11 +30,7 @@ using ellipsis::test::slurp;
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("ellipsis_dataset_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return ellipsis::test::fresh_temp_dir("ellipsis_dataset_" + name + "_");
 }
 
 // A dataset with every object kind (the shipped bunny too), distractors and a tiny scan.

@@ -21,17 +21,7 @@ bool contains(const std::string& s, const std::string& what) {
   return s.find(what) != std::string::npos;
 }
 
-template <typename F>
-void expect_input_error(F&& f, const std::filesystem::path& file, const std::string& what) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError for " << file << " (" << what << ")";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_TRUE(contains(msg, file.string())) << msg;
-    EXPECT_TRUE(contains(msg, what)) << msg;
-  }
-}
+using test::expect_input_error;
 
 void expect_same_geometry(const Capture& r, const Capture& c) {
   ASSERT_EQ(r.mode, c.mode);

@@ -100,21 +100,7 @@ TEST_F(CaptureStreamTest, ExhaustiveRoundTripEqualsWhatWasStreamed) {
 }
 
 TEST_F(CaptureStreamTest, SameKeySetAsTheInMemoryWriterInEveryMode) {
-  const std::set<std::string> tal_keys = {"H",
-                                          "H_format",
-                                          "sensor_xyz",
-                                          "laser_xyz",
-                                          "sensor_grid_xyz",
-                                          "laser_grid_xyz",
-                                          "sensor_grid_normals",
-                                          "laser_grid_normals",
-                                          "sensor_grid_format",
-                                          "laser_grid_format",
-                                          "volume_format",
-                                          "delta_t",
-                                          "t_start",
-                                          "t_accounts_first_and_last_bounces",
-                                          "scene_info"};
+  const std::set<std::string>& tal_keys = test::kTalKeys;
   for (CaptureMode mode : {CaptureMode::Confocal, CaptureMode::Single, CaptureMode::Exhaustive}) {
     const int l = mode == CaptureMode::Exhaustive ? 2 : (mode == CaptureMode::Single ? 1 : 4);
     const Capture c =

@@ -18,18 +18,7 @@ namespace {
 
 using TalFileTest = test::ScratchDir;
 
-// Expects an InputError whose message names the file and contains `what`.
-template <typename F>
-void expect_input_error(F&& f, const std::filesystem::path& file, const std::string& what) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError for " << file << " (" << what << ")";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find(file.string()), std::string::npos) << msg;
-    EXPECT_NE(msg.find(what), std::string::npos) << msg;
-  }
-}
+using test::expect_input_error;
 
 TEST_F(TalFileTest, RoundTripIsBitExact) {
   Capture c = test::make_capture(5, 3, 7);
@@ -91,21 +80,7 @@ TEST_F(TalFileTest, RootHoldsExactlyTheContractKeys) {
   write_tal_capture(test::make_capture(), path);
   const std::vector<std::string> keys = hdf5_root_keys(path);
   const std::set<std::string> got(keys.begin(), keys.end());
-  const std::set<std::string> want = {"H",
-                                      "H_format",
-                                      "sensor_xyz",
-                                      "laser_xyz",
-                                      "sensor_grid_xyz",
-                                      "laser_grid_xyz",
-                                      "sensor_grid_normals",
-                                      "laser_grid_normals",
-                                      "sensor_grid_format",
-                                      "laser_grid_format",
-                                      "volume_format",
-                                      "delta_t",
-                                      "t_start",
-                                      "t_accounts_first_and_last_bounces",
-                                      "scene_info"};
+  const std::set<std::string>& want = test::kTalKeys;
   EXPECT_EQ(keys.size(), want.size());
   EXPECT_EQ(got, want);
 }

@@ -82,21 +82,6 @@ TEST(Config, ImpossibleParameters) {
   config_error([] { parse("render: {guide_rays: -1}\n"); });
 }
 
-TEST(Config, EllipsoidalSamplingKeys) {
-  const RenderConfig d = parse("");
-  EXPECT_TRUE(d.render.proportional_allocation);
-  EXPECT_EQ(d.render.guide_rays, 1500000);
-  const RenderConfig u = parse("render: {allocation: uniform, guide_rays: 0}\n");
-  EXPECT_FALSE(u.render.proportional_allocation);
-  EXPECT_EQ(u.render.guide_rays, 0);
-  const RenderConfig back = parse(to_yaml(u));
-  EXPECT_FALSE(back.render.proportional_allocation);
-  EXPECT_EQ(back.render.guide_rays, 0);
-  const std::string msg = config_error([] { parse("render:\n  allocation: even\n"); });
-  EXPECT_NE(msg.find("test.yaml:2:15"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("proportional"), std::string::npos) << msg;  // the choices are listed
-}
-
 TEST(Config, CaptureModes) {
   const RenderConfig d = parse("");
   EXPECT_EQ(d.capture.mode, CapturePairing::Confocal);

@@ -1,7 +1,9 @@
 #include "ellipsis/core/config_node.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -25,10 +27,6 @@ std::string join_keys(std::span<const std::string_view> keys) {
   return out;
 }
 
-std::string join_keys(std::initializer_list<std::string_view> keys) {
-  return join_keys(std::span<const std::string_view>(keys.begin(), keys.size()));
-}
-
 bool parse_index(const std::string& s, std::size_t& out) {
   if (s.empty()) return false;
   auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
@@ -47,6 +45,13 @@ std::shared_ptr<ConfigDocument> ConfigDocument::load_file(const std::filesystem:
   ss << in.rdbuf();
   auto doc = load_string(ss.str(), path.string());
   doc->m_base_dir = std::filesystem::absolute(path).parent_path();
+  return doc;
+}
+
+std::shared_ptr<ConfigDocument> ConfigDocument::load_file(const std::filesystem::path& path,
+                                                          const std::vector<std::string>& overrides) {
+  auto doc = load_file(path);
+  for (const auto& o : overrides) doc->apply_override(o);
   return doc;
 }
 
@@ -127,6 +132,16 @@ void ConfigDocument::apply_override(const std::string& assignment) {
   m_overrides.emplace_back(value, what);
 }
 
+void ConfigDocument::note_asked(const std::string& path, std::string_view key) const {
+  std::vector<std::string>& keys = m_asked[path];
+  if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.emplace_back(key);
+}
+
+std::vector<std::string> ConfigDocument::asked(const std::string& path) const {
+  const auto it = m_asked.find(path);
+  return it == m_asked.end() ? std::vector<std::string>{} : it->second;
+}
+
 SourceLocation ConfigDocument::locate(const YAML::Node& node) const {
   for (const auto& [n, text] : m_overrides)
     if (n.is(node)) return {text};
@@ -162,23 +177,23 @@ void ConfigNode::fail(const std::string& message) const {
   throw ConfigError(m_location, key + message);
 }
 
-void ConfigNode::expect_keys(std::initializer_list<std::string_view> valid) const {
+void ConfigNode::reject_unread_keys() const {
   if (!defined()) return;
-  if (!m_node.IsMap()) fail("expected a map with keys " + join_keys(valid));
+  const std::vector<std::string> valid = m_doc->asked(m_path);
+  const std::string listed = fmt::format("{}", fmt::join(valid, ", "));
+  if (!m_node.IsMap()) fail("expected a map with keys " + listed);
   for (auto it = m_node.begin(); it != m_node.end(); ++it) {
     const std::string key = it->first.as<std::string>();
-    bool ok = false;
-    for (std::string_view v : valid) ok = ok || key == v;
-    if (!ok) {
-      const std::string where = m_path.empty() ? "at the top level" : "in '" + m_path + "'";
-      throw ConfigError(m_doc->locate(it->first).line > 0 ? m_doc->locate(it->first) : m_location,
-                        fmt::format("unknown key '{}' {}; valid keys: {}", key, where,
-                                    join_keys(valid)));
-    }
+    if (std::find(valid.begin(), valid.end(), key) != valid.end()) continue;
+    const std::string where = m_path.empty() ? "at the top level" : "in '" + m_path + "'";
+    const SourceLocation at = m_doc->locate(it->first);
+    throw ConfigError(at.line > 0 ? at : m_location,
+                      fmt::format("unknown key '{}' {}; valid keys: {}", key, where, listed));
   }
 }
 
 bool ConfigNode::has(std::string_view key) const {
+  m_doc->note_asked(m_path, key);
   return m_node.IsMap() && m_node[std::string(key)].IsDefined() &&
          !m_node[std::string(key)].IsNull();
 }
@@ -186,6 +201,7 @@ bool ConfigNode::has(std::string_view key) const {
 ConfigNode ConfigNode::child(std::string_view key) const {
   const std::string k(key);
   const std::string p = m_path.empty() ? k : m_path + "." + k;
+  m_doc->note_asked(m_path, key);
   if (!m_node.IsMap()) return ConfigNode(m_doc, YAML::Node(), p, m_location);
   // const access: does not insert the key.
   const YAML::Node& cn = m_node;

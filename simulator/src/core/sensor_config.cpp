@@ -34,8 +34,6 @@ const char* to_string(ResponseAlign a) {
 }
 
 TemporalResponseConfig parse_response(const ConfigNode& n) {
-  n.expect_keys(
-      {"shape", "fwhm", "tail", "tail_fraction", "file", "dataset", "bin_width", "align", "start"});
   TemporalResponseConfig r;
   r.where = n.location();
   const std::string shape = n.get_choice("shape", "gaussian", {"gaussian", "gaussian_exp", "file"});
@@ -73,12 +71,11 @@ TemporalResponseConfig parse_response(const ConfigNode& n) {
       n.child("start").fail("'start' needs align: start");
     r.start = n.get_double("start", 0.0, -kMaxPath, kMaxPath);
   }
+  n.reject_unread_keys();
   return r;
 }
 
 PhotonsConfig parse_photons(const ConfigNode& n) {
-  n.expect_keys({"peak", "per_point", "pulse_energy", "wavelength", "efficiency", "aperture_area",
-                 "spot_area"});
   PhotonsConfig p;
   const int given = int(n.has("peak")) + int(n.has("per_point")) + int(n.has("pulse_energy"));
   if (given > 1) n.fail("give one of 'peak', 'per_point' or 'pulse_energy'");
@@ -96,11 +93,11 @@ PhotonsConfig parse_photons(const ConfigNode& n) {
   p.efficiency = n.get_double("efficiency", 0.3, 0.0, 1.0);         // PDE x optics
   p.aperture_area = n.get_double("aperture_area", 5e-4, 0.0, 1e2);  // m^2
   p.spot_area = n.get_double("spot_area", 1e-6, 0.0, 1e2);          // m^2
+  n.reject_unread_keys();
   return p;
 }
 
 PulsesConfig parse_pulses(const ConfigNode& n) {
-  n.expect_keys({"repetition_rate", "exposure", "count"});
   PulsesConfig p;
   p.repetition_rate = n.get_double("repetition_rate", 10e6, 1.0, 1e12);  // Hz
   p.exposure = n.get_double("exposure", 0.0, 0.0, 1e7);                  // s per pair
@@ -108,6 +105,7 @@ PulsesConfig parse_pulses(const ConfigNode& n) {
   if (n.has("count") && n.has("exposure")) n.fail("give 'count' or 'exposure', not both");
   if (p.count > 0 && p.count != std::floor(p.count))
     n.child("count").fail("must be a whole number");
+  n.reject_unread_keys();
   return p;
 }
 
@@ -121,13 +119,12 @@ SensorConfig parse_sensor_config(const ConfigNode& node) {
     if (!std::filesystem::exists(file)) node.fail("no such sensor file: " + file.string());
     const auto doc = ConfigDocument::load_file(file);
     const ConfigNode root = ConfigNode::root(doc);
-    root.expect_keys({"sensor"});
     if (!root.child("sensor").is_map()) root.fail("a sensor file holds a 'sensor:' map");
-    return parse_sensor_config(root.child("sensor"));
+    SensorConfig s = parse_sensor_config(root.child("sensor"));
+    root.reject_unread_keys();
+    return s;
   }
   const ConfigNode& n = node;
-  n.expect_keys({"model", "temporal_response", "photons", "pulses", "ambient", "dark_count_rate",
-                 "dead_time", "afterpulsing", "seed"});
   SensorConfig s;
   s.model = n.get_choice("model", "ideal", {"ideal", "spad"}) == "spad" ? SensorModelKind::Spad
                                                                         : SensorModelKind::Ideal;
@@ -136,6 +133,7 @@ SensorConfig parse_sensor_config(const ConfigNode& node) {
     for (const char* key : {"temporal_response", "photons", "pulses", "ambient", "dark_count_rate",
                             "dead_time", "afterpulsing", "seed"})
       if (n.has(key)) n.child(key).fail("only valid with sensor.model: spad");
+    n.reject_unread_keys();
     return s;
   }
   s.temporal_response = parse_response(n.child("temporal_response"));
@@ -148,10 +146,10 @@ SensorConfig parse_sensor_config(const ConfigNode& node) {
   // dead_time (m of path, default 0 = ideal counter, Poisson counts without pile-up).
   s.dead_time = n.get_double("dead_time", 0.0, 0.0, 1e9);
   const ConfigNode ap = n.child("afterpulsing");
-  ap.expect_keys({"probability", "delay_mean"});
   s.afterpulsing.probability = ap.get_double("probability", 0.0, 0.0, 0.5);
   s.afterpulsing.delay_mean = ap.get_double("delay_mean", 0.3, 1e-9, kMaxPath);
   s.seed = std::uint64_t(n.get_int("seed", 0, 0, 1LL << 62));
+  ap.reject_unread_keys();
 
   const bool need_pulses =
       s.dead_time > 0 || s.dark_count_rate > 0 || s.photons.kind == PhotonScaleKind::Laser;
@@ -166,66 +164,68 @@ SensorConfig parse_sensor_config(const ConfigNode& node) {
   }
   if (s.afterpulsing.probability > 0 && !(s.dead_time > 0))
     ap.child("probability").fail("afterpulsing needs per-pulse detection: set dead_time > 0");
+  n.reject_unread_keys();
   return s;
 }
 
-void emit_sensor_config(YAML::Emitter& e, const SensorConfig& s) {
-  e << YAML::BeginMap;
-  e << YAML::Key << "model" << YAML::Value << to_string(s.model);
-  if (!s.spad()) {
-    e << YAML::EndMap;
-    return;
-  }
+void write_sensor_config_keys(YamlWriter& w, const SensorConfig& s) {
+  w.key("model").value(to_string(s.model));
+  if (!s.spad()) return;
   const TemporalResponseConfig& r = s.temporal_response;
-  e << YAML::Key << "temporal_response" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "shape" << YAML::Value << to_string(r.shape);
+  w.key("temporal_response").begin_map();
+  w.key("shape").value(to_string(r.shape));
   if (r.shape != ResponseShape::File) {
-    e << YAML::Key << "fwhm" << YAML::Value << r.fwhm;
+    w.key("fwhm").value(r.fwhm);
     if (r.shape == ResponseShape::GaussianExp) {
-      e << YAML::Key << "tail" << YAML::Value << r.tail;
-      e << YAML::Key << "tail_fraction" << YAML::Value << r.tail_fraction;
+      w.key("tail").value(r.tail);
+      w.key("tail_fraction").value(r.tail_fraction);
     }
   } else {
-    e << YAML::Key << "file" << YAML::Value << r.file.string();
-    e << YAML::Key << "dataset" << YAML::Value << r.dataset;
-    if (r.bin_width > 0) e << YAML::Key << "bin_width" << YAML::Value << r.bin_width;
-    e << YAML::Key << "align" << YAML::Value << to_string(r.align);
-    if (r.align == ResponseAlign::Start) e << YAML::Key << "start" << YAML::Value << r.start;
+    w.key("file").value(r.file.string());
+    w.key("dataset").value(r.dataset);
+    if (r.bin_width > 0) w.key("bin_width").value(r.bin_width);
+    w.key("align").value(to_string(r.align));
+    if (r.align == ResponseAlign::Start) w.key("start").value(r.start);
   }
-  e << YAML::EndMap;
+  w.end_map();
   const PhotonsConfig& p = s.photons;
-  e << YAML::Key << "photons" << YAML::Value << YAML::BeginMap;
+  w.key("photons").begin_map();
   switch (p.kind) {
     case PhotonScaleKind::Peak:
-      e << YAML::Key << "peak" << YAML::Value << p.peak;
+      w.key("peak").value(p.peak);
       break;
     case PhotonScaleKind::PerPoint:
-      e << YAML::Key << "per_point" << YAML::Value << p.per_point;
+      w.key("per_point").value(p.per_point);
       break;
     case PhotonScaleKind::Laser:
-      e << YAML::Key << "pulse_energy" << YAML::Value << p.pulse_energy;
-      e << YAML::Key << "wavelength" << YAML::Value << p.wavelength;
-      e << YAML::Key << "efficiency" << YAML::Value << p.efficiency;
-      e << YAML::Key << "aperture_area" << YAML::Value << p.aperture_area;
-      e << YAML::Key << "spot_area" << YAML::Value << p.spot_area;
+      w.key("pulse_energy").value(p.pulse_energy);
+      w.key("wavelength").value(p.wavelength);
+      w.key("efficiency").value(p.efficiency);
+      w.key("aperture_area").value(p.aperture_area);
+      w.key("spot_area").value(p.spot_area);
       break;
   }
-  e << YAML::EndMap;
-  e << YAML::Key << "pulses" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "repetition_rate" << YAML::Value << s.pulses.repetition_rate;
+  w.end_map();
+  w.key("pulses").begin_map();
+  w.key("repetition_rate").value(s.pulses.repetition_rate);
   if (s.pulses.count > 0)
-    e << YAML::Key << "count" << YAML::Value << s.pulses.count;
+    w.key("count").value(s.pulses.count);
   else
-    e << YAML::Key << "exposure" << YAML::Value << s.pulses.exposure;
-  e << YAML::EndMap;
-  e << YAML::Key << "ambient" << YAML::Value << s.ambient;
-  e << YAML::Key << "dark_count_rate" << YAML::Value << s.dark_count_rate;
-  e << YAML::Key << "dead_time" << YAML::Value << s.dead_time;
-  e << YAML::Key << "afterpulsing" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "probability" << YAML::Value << s.afterpulsing.probability;
-  e << YAML::Key << "delay_mean" << YAML::Value << s.afterpulsing.delay_mean << YAML::EndMap;
-  e << YAML::Key << "seed" << YAML::Value << s.seed;
-  e << YAML::EndMap;
+    w.key("exposure").value(s.pulses.exposure);
+  w.end_map();
+  w.key("ambient").value(s.ambient);
+  w.key("dark_count_rate").value(s.dark_count_rate);
+  w.key("dead_time").value(s.dead_time);
+  w.key("afterpulsing").begin_map();
+  w.key("probability").value(s.afterpulsing.probability);
+  w.key("delay_mean").value(s.afterpulsing.delay_mean).end_map();
+  w.key("seed").value(s.seed);
+}
+
+void write_sensor_config(YamlWriter& w, const SensorConfig& s) {
+  w.begin_map();
+  write_sensor_config_keys(w, s);
+  w.end_map();
 }
 
 }  // namespace ellipsis

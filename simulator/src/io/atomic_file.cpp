@@ -14,6 +14,7 @@
 #include <cerrno>
 #include <charconv>
 #include <csignal>
+#include <fstream>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -90,6 +91,17 @@ void AtomicFile::commit() {
     throw RuntimeError(fmt::format("cannot write '{}': rename from '{}' failed: {}",
                                    m_target.string(), m_temp.string(), ec.message()));
   m_committed = true;
+}
+
+void write_text_atomically(const std::filesystem::path& path, std::string_view text) {
+  AtomicFile file(path);
+  {
+    std::ofstream out(file.temp_path(), std::ios::binary);
+    out.write(text.data(), std::streamsize(text.size()));
+    out.close();
+    if (!out) throw RuntimeError(fmt::format("cannot write '{}'", path.string()));
+  }
+  file.commit();
 }
 
 namespace {

@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "canvas_draw.h"
 #include "ellipsis/core/error.h"
 
 namespace ellipsis {
@@ -174,21 +175,13 @@ void write_png_chart(const std::vector<double>& x, const std::vector<double>& y,
   if (spec.x_top) draw_x_axis(m, usable(*spec.x_top), left, right, top, true);
   cv::rectangle(m, cv::Point(left, top), cv::Point(right, bottom), kBlack, 1);
 
-  constexpr int kShift = 4;  // sub-pixel coordinates for cv::line
-  bool have_prev = false;
-  cv::Point prev;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) {
-      have_prev = false;
-      continue;
-    }
-    const double px = std::clamp(to_pixel(x[i], ax, left, right), double(left), double(right));
-    const double py = std::clamp(to_pixel(y[i], ay, bottom, top), double(top), double(bottom));
-    const cv::Point p(int(std::lround(px * (1 << kShift))), int(std::lround(py * (1 << kShift))));
-    if (have_prev) cv::line(m, prev, p, kLine, 1, cv::LINE_AA, kShift);
-    prev = p;
-    have_prev = true;
-  }
+  detail::draw_polyline(
+      m, x, y,
+      [&](double u, double v) {
+        return cv::Point2d(std::clamp(to_pixel(u, ax, left, right), double(left), double(right)),
+                           std::clamp(to_pixel(v, ay, bottom, top), double(top), double(bottom)));
+      },
+      kLine, false);
   write_png_rgb(to_rgb(m), path);
 }
 
@@ -250,15 +243,7 @@ RgbImage render_heatmap(const GrayImage& image, const HeatmapSpec& spec) {
   vertical_text(m, ay.label, kMargin + kTextH / 2, (top + map_bottom) / 2);
 
   // Colour bar: lo at the bottom, hi at the top, with ticks in the value's unit.
-  cv::Mat ramp(big.rows, 1, CV_8UC1);
-  for (int r = 0; r < big.rows; ++r)
-    ramp.at<std::uint8_t>(r, 0) =
-        std::uint8_t(std::lround(255.0 * (big.rows - 1 - r) / std::max(1, big.rows - 1)));
-  cv::Mat ramp_colour, bar;
-  cv::applyColorMap(ramp, ramp_colour, cv::COLORMAP_VIRIDIS);
-  cv::resize(ramp_colour, bar, cv::Size(bar_w, big.rows), 0, 0, cv::INTER_NEAREST);
-  bar.copyTo(m(cv::Rect(bar_x, top, bar_w, big.rows)));
-  cv::rectangle(m, cv::Rect(bar_x, top, bar_w, big.rows), kBlack, 1);
+  detail::draw_colour_bar(m, bar_x, top, bar_w, big.rows);
   const int labels_w = draw_y_axis(m, bar_axis, map_bottom, top, bar_x + bar_w, true);
   vertical_text(m, spec.value_label, bar_x + bar_w + kTick + 10 + labels_w + kTextH / 2,
                 (top + map_bottom) / 2);

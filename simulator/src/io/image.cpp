@@ -12,23 +12,29 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "canvas_draw.h"
 #include "ellipsis/core/error.h"
 #include "ellipsis/io/atomic_file.h"
+#include "ellipsis/io/png_canvas.h"
 
 namespace ellipsis {
+
+void write_png_canvas(const cv::Mat& canvas, const std::filesystem::path& path, const char* what) {
+  AtomicFile file(path);
+  bool ok = false;
+  try {
+    ok = cv::imwrite(file.temp_path().string(), canvas);
+  } catch (const cv::Exception& e) {
+    throw RuntimeError(fmt::format("cannot write {} '{}': {}", what, path.string(), e.what()));
+  }
+  if (!ok) throw RuntimeError(fmt::format("cannot write {} '{}'", what, path.string()));
+  file.commit();
+}
 
 namespace {
 
 void save_png(const cv::Mat& image, const std::filesystem::path& path) {
-  AtomicFile file(path);
-  bool ok = false;
-  try {
-    ok = cv::imwrite(file.temp_path().string(), image);
-  } catch (const cv::Exception& e) {
-    throw RuntimeError(fmt::format("cannot write image '{}': {}", path.string(), e.what()));
-  }
-  if (!ok) throw RuntimeError(fmt::format("cannot write image '{}'", path.string()));
-  file.commit();
+  write_png_canvas(image, path, "image");
 }
 
 void check_image(const GrayImage& image, const std::filesystem::path& path) {
@@ -144,15 +150,7 @@ void write_png_colormap(const GrayImage& image, const std::filesystem::path& pat
 
   // Colour bar: hi at the top, lo at the bottom.
   const int bar_x = margin + big.cols + margin;
-  cv::Mat ramp(big.rows, 1, CV_8UC1);
-  for (int r = 0; r < big.rows; ++r)
-    ramp.at<std::uint8_t>(r, 0) =
-        std::uint8_t(std::lround(255.0 * (big.rows - 1 - r) / std::max(1, big.rows - 1)));
-  cv::Mat ramp_colour, bar;
-  cv::applyColorMap(ramp, ramp_colour, cv::COLORMAP_VIRIDIS);
-  cv::resize(ramp_colour, bar, cv::Size(bar_w, big.rows), 0, 0, cv::INTER_NEAREST);
-  bar.copyTo(canvas(cv::Rect(bar_x, top, bar_w, big.rows)));
-  cv::rectangle(canvas, cv::Rect(bar_x, top, bar_w, big.rows), kBlack, 1);
+  detail::draw_colour_bar(canvas, bar_x, top, bar_w, big.rows);
   text(canvas, hi_s, bar_x + bar_w + 4, top + 10);
   text(canvas, lo_s, bar_x + bar_w + 4, top + big.rows);
   save_png(canvas, path);
@@ -187,23 +185,9 @@ void write_png_plot(const std::vector<double>& x, const std::vector<double>& y,
     return frame.y + frame.height - 1 - (v - y0) / (y1 - y0) * (frame.height - 1);
   };
   // Polyline through the finite points; a non-finite point breaks the line.
-  constexpr int kShift = 4;  // sub-pixel coordinates for cv::line
-  bool have_prev = false;
-  cv::Point prev;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) {
-      have_prev = false;
-      continue;
-    }
-    const cv::Point p(int(std::lround(px(x[i]) * (1 << kShift))),
-                      int(std::lround(py(y[i]) * (1 << kShift))));
-    if (have_prev)
-      cv::line(canvas, prev, p, cv::Scalar(180, 90, 20), 1, cv::LINE_AA, kShift);
-    else if (x.size() == 1)
-      cv::circle(canvas, p, 2 << kShift, cv::Scalar(180, 90, 20), 1, cv::LINE_AA, kShift);
-    prev = p;
-    have_prev = true;
-  }
+  detail::draw_polyline(
+      canvas, x, y, [&](double u, double v) { return cv::Point2d(px(u), py(v)); },
+      cv::Scalar(180, 90, 20), true);
   if (!any) text(canvas, "no data", frame.x + frame.width / 2 - 24, frame.y + frame.height / 2);
 
   text(canvas, number(x0), frame.x, frame.y + frame.height + 14);

@@ -82,6 +82,31 @@ std::optional<int> stored_order(const std::string& scene_info) {
   }
 }
 
+std::string scene_info_with_order(const std::string& scene_info, int order) {
+  YAML::Node info = YAML::Load(scene_info);
+  info["order"] = order;
+  YAML::Emitter e;
+  e.SetDoublePrecision(10);
+  e << info;
+  return e.c_str();
+}
+
+std::optional<StoredSensor> stored_sensor(const std::string& scene_info) {
+  if (scene_info.empty()) return std::nullopt;
+  try {
+    const YAML::Node info = YAML::Load(scene_info);
+    const YAML::Node s = info.IsMap() ? info["sensor"] : YAML::Node();
+    if (!s || !s.IsMap() || !s["model"] || s["model"].as<std::string>() != "spad")
+      return std::nullopt;
+    StoredSensor r;
+    r.per_pulse = s["dead_time"] && s["dead_time"].as<double>() > 0;
+    if (s["derived"] && s["derived"]["pulses"]) r.pulses = s["derived"]["pulses"].as<double>();
+    return r;
+  } catch (const YAML::Exception&) {
+    return std::nullopt;  // not ours: no recorded sensor
+  }
+}
+
 std::string tal_readable_scene_info(const std::string& scene_info) {
   if (tal_scene_info_problem(scene_info).empty()) return scene_info;
   if (std::optional<YAML::Node> root = load_mapping(scene_info)) {

@@ -33,6 +33,7 @@
 
 #include "ellipsis/geometry/bvh.h"
 #include "ellipsis/render/ellipsoidal_connection.h"
+#include "ellipsis/render/ellipsoidal_options.h"
 #include "ellipsis/render/estimator.h"
 #include "ellipsis/render/interreflection.h"
 #include "ellipsis/render/throughput.h"
@@ -76,12 +77,13 @@ class EllipsoidalEstimator final : public Estimator {
       m_centroid.push_back(t.centroid());
     }
     m_visibility = choose_visibility(config);
-    m_proportional = config.render.proportional_allocation;
+    m_proportional = ellipsoidal_options(config).proportional_allocation;
     // The guides are built from rays whenever occlusion is possible, also under the convex
     // shortcut, so the shortcuts change no random decision (tests compare them sample for
     // sample). A planar scene needs none: every centroid is visible, the weights would all be 1.
-    if (m_visibility != VisibilityMode::None && !coplanar_scene() && config.render.guide_rays > 0) {
-      const double budget = double(config.render.guide_rays);
+    const long long guide_rays = ellipsoidal_options(config).guide_rays;
+    if (m_visibility != VisibilityMode::None && !coplanar_scene() && guide_rays > 0) {
+      const double budget = double(guide_rays);
       m_sensor_guide = VisibilityGuide(rays, g.sensors, m_centroid, m_mesh.diameter, budget);
       if (g.mode != CaptureMode::Confocal)
         m_laser_guide = VisibilityGuide(rays, g.lasers, m_centroid, m_mesh.diameter, budget);
@@ -194,7 +196,7 @@ class EllipsoidalEstimator final : public Estimator {
 
   VisibilityMode choose_visibility(const RenderConfig& config) const {
     if (!config.render.visibility) return VisibilityMode::None;
-    if (!config.render.visibility_shortcuts) return VisibilityMode::Rays;
+    if (!ellipsoidal_options(config).visibility_shortcuts) return VisibilityMode::Rays;
     if (coplanar_scene()) return VisibilityMode::Coplanar;
     if (config.objects.size() == 1 &&
         (config.objects[0].shape == ShapeKind::Box || config.objects[0].shape == ShapeKind::Sphere))

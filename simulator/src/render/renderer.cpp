@@ -1,7 +1,6 @@
 #include "ellipsis/render/renderer.h"
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include <chrono>
 #include <cmath>
@@ -49,45 +48,49 @@ std::vector<PairBlock> slab_blocks(const CaptureGeometry& g, std::size_t first, 
   return blocks;
 }
 
+// Doubles of scene_info (timings, energies) at 10 digits; the resolved config at every digit, so
+// that it parses back to the same RenderConfig.
+constexpr int kSceneInfoDigits = 10;
+
 std::string scene_info_yaml(const RenderConfig& config, const RenderStats* stats,
                             const SensorSummary* sensor) {
-  YAML::Emitter e;
-  e.SetDoublePrecision(10);
-  e << YAML::BeginMap;
-  e << YAML::Key << "generator" << YAML::Value << "ellipsis";
-  e << YAML::Key << "version" << YAML::Value << std::string(version_string());
-  e << YAML::Key << "source" << YAML::Value << config.source;
-  e << YAML::Key << "seed" << YAML::Value << config.render.seed;
+  YamlWriter w(kSceneInfoDigits);
+  w.begin_map();
+  w.key("generator").value("ellipsis");
+  w.key("version").value(std::string(version_string()));
+  w.key("source").value(config.source);
+  w.key("seed").value(config.render.seed);
   if (stats) {
-    e << YAML::Key << "passes" << YAML::Value << stats->passes;
-    e << YAML::Key << "samples" << YAML::Value << stats->samples_per_point;
-    e << YAML::Key << "threads" << YAML::Value << stats->threads;
-    e << YAML::Key << "triangles" << YAML::Value << stats->triangles;
-    e << YAML::Key << "timings" << YAML::Value << YAML::BeginMap;
-    e << YAML::Key << "scene_seconds" << YAML::Value << stats->seconds_scene;
-    e << YAML::Key << "render_seconds" << YAML::Value << stats->seconds_render;
-    e << YAML::Key << "ground_truth_seconds" << YAML::Value << stats->seconds_ground_truth;
-    e << YAML::EndMap;
-    e << YAML::Key << "warnings" << YAML::Value << YAML::BeginSeq;
-    for (const auto& w : stats->warnings) e << w;
-    e << YAML::EndSeq;
+    w.key("passes").value(stats->passes);
+    w.key("samples").value(stats->samples_per_point);
+    w.key("threads").value(stats->threads);
+    w.key("triangles").value(stats->triangles);
+    w.key("timings").begin_map();
+    w.key("scene_seconds").value(stats->seconds_scene);
+    w.key("render_seconds").value(stats->seconds_render);
+    w.key("ground_truth_seconds").value(stats->seconds_ground_truth);
+    w.end_map();
+    w.key("warnings").begin_seq();
+    for (const auto& warning : stats->warnings) w.value(warning);
+    w.end_seq();
     if (!stats->order_energy.empty()) {
-      e << YAML::Key << "order_energy" << YAML::Value << YAML::BeginMap;
+      w.key("order_energy").begin_map();
       for (std::size_t i = 0; i < stats->order_energy.size(); ++i)
-        e << YAML::Key << config.render.min_order + int(i) << YAML::Value << stats->order_energy[i];
-      e << YAML::EndMap;
+        w.key(config.render.min_order + (long long)i).value(stats->order_energy[i]);
+      w.end_map();
     }
     if (!stats->no_interreflection.empty())
-      e << YAML::Key << "orders_above_3" << YAML::Value
-        << "exactly 0, not sampled: no interreflection in " + stats->no_interreflection;
+      w.key("orders_above_3")
+          .value("exactly 0, not sampled: no interreflection in " + stats->no_interreflection);
   }
   if (sensor) {
-    e << YAML::Key << "sensor" << YAML::Value;
-    emit_sensor_summary(e, config.sensor, *sensor);
+    w.key("sensor");
+    write_sensor_summary(w, config.sensor, *sensor);
   }
-  e << YAML::Key << kSceneInfoConfigKey << YAML::Value << YAML::Load(to_yaml(config));
-  e << YAML::EndMap;
-  return e.c_str();
+  w.key(kSceneInfoConfigKey).precision(kExactDigits);
+  write_render_config(w, config);
+  w.end_map();
+  return w.str();
 }
 
 }  // namespace
@@ -99,12 +102,7 @@ bool renders_by_slab(const RenderConfig& config) {
 Capture order_capture(const RenderResult& result, std::size_t i) {
   Capture c = result.capture;
   c.H = result.order_H.at(i);
-  YAML::Node info = YAML::Load(c.scene_info);
-  info["order"] = result.first_order + int(i);
-  YAML::Emitter e;
-  e.SetDoublePrecision(10);
-  e << info;
-  c.scene_info = e.c_str();
+  c.scene_info = scene_info_with_order(c.scene_info, result.first_order + int(i));
   return c;
 }
 

@@ -133,22 +133,23 @@ Capture SensorModel::apply(Capture& capture, SensorSummary* summary) const {
   return mean;
 }
 
-void emit_sensor_summary(YAML::Emitter& e, const SensorConfig& config, const SensorSummary& s) {
-  YAML::Emitter section;
-  section.SetDoublePrecision(10);
-  emit_sensor_config(section, config);
-  YAML::Node node = YAML::Load(section.c_str());
-  YAML::Node derived;
-  derived["photon_scale"] = std::vector<double>{s.photon_scale_min, s.photon_scale_max};
-  derived["background_per_bin"] = s.background_per_bin;
-  derived["pulses"] = s.pulses;
-  derived["dead_time_bins"] = s.dead_bins;
-  derived["response_mean"] = s.response_mean;
-  derived["expected_signal_peak"] = s.expected_signal_peak;
-  derived["expected_total"] = s.expected_total;
-  derived["measured_total"] = s.measured_total;
-  node["derived"] = derived;
-  e << node;
+void write_sensor_summary(YamlWriter& w, const SensorConfig& config, const SensorSummary& s) {
+  w.begin_map();
+  write_sensor_config_keys(w, config);
+  // The derived values carry every digit (the pulse count feeds the pile-up correction).
+  const int digits = w.digits();
+  w.precision(kExactDigits);
+  w.key("derived").begin_map();
+  w.key("photon_scale").begin_seq().value(s.photon_scale_min).value(s.photon_scale_max).end_seq();
+  w.key("background_per_bin").value(s.background_per_bin);
+  w.key("pulses").value(s.pulses);
+  w.key("dead_time_bins").value(s.dead_bins);
+  w.key("response_mean").value(s.response_mean);
+  w.key("expected_signal_peak").value(s.expected_signal_peak);
+  w.key("expected_total").value(s.expected_total);
+  w.key("measured_total").value(s.measured_total);
+  w.end_map().end_map();
+  w.precision(digits);
 }
 
 std::filesystem::path sensor_mean_path(const std::filesystem::path& capture_path) {

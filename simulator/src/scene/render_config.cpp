@@ -4,7 +4,6 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -43,8 +42,6 @@ constexpr double kHuge = 1e6;
 constexpr long long kMaxOrder = 16;  // metres: bound on any length, to reject typos like 1e30
 
 ObjectConfig parse_object(const ConfigNode& n) {
-  n.expect_keys({"shape", "size", "mesh", "text", "position", "rotation", "scale", "albedo",
-                 "tessellation"});
   ObjectConfig o;
   o.where = n.location();
   if (!n.has("shape"))
@@ -70,6 +67,7 @@ ObjectConfig parse_object(const ConfigNode& n) {
   o.albedo = n.get_double("albedo", 0.8, 0.0, 1.0);
   // tessellation: disk rim segments or sphere subdivision level (scene/shape_table.cpp).
   parse_tessellation(n, o);
+  n.reject_unread_keys();
   return o;
 }
 
@@ -103,31 +101,27 @@ void parse_orders(const ConfigNode& render, RenderSettings& r) {
 }  // namespace
 
 RenderConfig parse_render_config(const ConfigNode& root) {
-  root.expect_keys(
-      {"scene", "wall", "capture", "time", "render", "output", "ground_truth", "sensor"});
   RenderConfig c;
   c.source = root.document().name();
 
   const ConfigNode scene = root.child("scene");
-  scene.expect_keys({"objects"});
   const ConfigNode objects = scene.child("objects");
   if (objects.defined()) {
     if (!objects.is_sequence()) objects.fail("expected a list of objects");
     for (std::size_t i = 0; i < objects.size(); ++i) c.objects.push_back(parse_object(objects.element(i)));
   }
+  scene.reject_unread_keys();
 
   const ConfigNode wall = root.child("wall");
-  wall.expect_keys({"size", "albedo", "interreflect"});
   c.wall.size = wall.get_doubles<2>("size", {2.0, 2.0});
   for (double s : c.wall.size)
     if (!(s > 0 && s < kHuge)) wall.child("size").fail("wall sizes must be > 0");
   c.wall.albedo = wall.get_double("albedo", 1.0, 0.0, 1.0);
   // interreflect (default false): inner vertices of paths of order > 3 may lie on the wall.
   c.wall.interreflect = wall.get_bool("interreflect", false);
+  wall.reject_unread_keys();
 
   const ConfigNode cap = root.child("capture");
-  cap.expect_keys({"mode", "grid", "extent", "laser_grid", "laser_extent", "laser_spot",
-                   "laser_position", "sensor_position"});
   // mode (default confocal): which (laser spot, sensor spot) pairs are recorded.
   const std::string mode = cap.get_choice("mode", "confocal", {"confocal", "single", "exhaustive"});
   c.capture.mode = mode == "single"       ? CapturePairing::Single
@@ -167,18 +161,17 @@ RenderConfig parse_render_config(const ConfigNode& root) {
                                                c.wall.size[0], c.wall.size[1]));
   c.capture.laser_position = cap.get_doubles<3>("laser_position", {-0.5, 0.0, 0.25});
   c.capture.sensor_position = cap.get_doubles<3>("sensor_position", {-0.5, 0.0, 0.25});
+  cap.reject_unread_keys();
 
   const ConfigNode time = root.child("time");
-  time.expect_keys({"bins", "bin_width", "start", "include_device_legs"});
   c.time.bins = int(time.get_int("bins", 512, 1, 1 << 20));
   c.time.bin_width = time.get_double("bin_width", 0.01, 0.0, 1e3);
   if (!(c.time.bin_width > 0)) time.child("bin_width").fail("bin_width must be > 0");
   c.time.start = time.get_double("start", 0.0, 0.0, kHuge);
   c.time.include_device_legs = time.get_bool("include_device_legs", false);
+  time.reject_unread_keys();
 
   const ConfigNode render = root.child("render");
-  render.expect_keys({"method", "samples", "time_budget", "seed", "visibility", "visibility_shortcuts",
-                      "allocation", "guide_rays", "max_bounces", "bounces"});
   c.render.method = render.get_choice("method", "ellipsoidal", {"ellipsoidal", "pathtrace"}) ==
                             "pathtrace"
                         ? RenderMethod::Pathtrace
@@ -187,18 +180,13 @@ RenderConfig parse_render_config(const ConfigNode& root) {
   c.render.time_budget = render.get_double("time_budget", 0.0, 0.0, 1e7);
   c.render.seed = (unsigned long long)render.get_int("seed", 0, 0, (1LL << 62));
   c.render.visibility = render.get_bool("visibility", true);
-  // visibility_shortcuts (default true): exact shortcuts for occlusion, see ellipsoidal.cpp.
-  c.render.visibility_shortcuts = render.get_bool("visibility_shortcuts", true);
-  // allocation (default proportional): how the ellipsoidal samples of a scan point are spread
-  // over its bins; `samples` is then the mean per bin (see RenderSettings).
-  c.render.proportional_allocation =
-      render.get_choice("allocation", "proportional", {"proportional", "uniform"}) == "proportional";
-  // guide_rays (default 1.5e6, 0 = off): budget of the visibility guide (RenderSettings).
-  c.render.guide_rays = render.get_int("guide_rays", 1500000, 0, 1LL << 40);
+  // The estimators' own keys, read by their units (render/ellipsoidal_options.cpp).
+  for (const EstimatorOptionsEntry& e : estimator_options_registry())
+    c.render.estimator_options[e.estimator] = e.parse(render);
   parse_orders(render, c.render);
+  render.reject_unread_keys();
 
   const ConfigNode output = root.child("output");
-  output.expect_keys({"path", "previews", "per_order"});
   c.output.path = output.get_path("path", "out/render.h5");
   c.output.previews = output.get_bool("previews", true);
   // per_order (default false): order n also goes to OUT.order<n>.h5 (more than one order only).
@@ -211,24 +199,25 @@ RenderConfig parse_render_config(const ConfigNode& root) {
     output.child("per_order").fail(
         "per_order is not available for exhaustive captures yet (they stream to disk one laser "
         "spot at a time, the sum of the orders only)");
+  output.reject_unread_keys();
 
   const ConfigNode gt = root.child("ground_truth");
-  gt.expect_keys({"enabled", "resolution", "extent"});
   c.ground_truth.enabled = gt.get_bool("enabled", true);
   const auto res = gt.get_ints<2>("resolution", {256, 256}, 1, 8192);
   c.ground_truth.resolution = {int(res[0]), int(res[1])};
   c.ground_truth.extent = gt.get_doubles<2>("extent", {c.capture.extent[0], c.capture.extent[1]});
   for (double e : c.ground_truth.extent)
     if (!(e > 0)) gt.child("extent").fail("extent must be > 0");
+  gt.reject_unread_keys();
 
   c.sensor = parse_sensor_config(root.child("sensor"));  // sensor_config.cpp
+  root.reject_unread_keys();
   return c;
 }
 
 RenderConfig load_render_config(const std::filesystem::path& path,
                                 const std::vector<std::string>& overrides) {
-  auto doc = ConfigDocument::load_file(path);
-  for (const auto& o : overrides) doc->apply_override(o);
+  auto doc = ConfigDocument::load_file(path, overrides);
   return parse_render_config(ConfigNode::root(doc));
 }
 
@@ -239,8 +228,7 @@ std::filesystem::path default_config_path() {
 
 RenderConfig default_render_config(const std::vector<std::string>& overrides) {
   const auto path = default_config_path();
-  auto doc = ConfigDocument::load_file(path);
-  for (const auto& o : overrides) doc->apply_override(o);
+  auto doc = ConfigDocument::load_file(path, overrides);
   // Meshes resolve against the config's directory; the output against the working directory.
   const ConfigNode root = ConfigNode::root(doc);
   RenderConfig c = parse_render_config(root);
@@ -251,100 +239,77 @@ RenderConfig default_render_config(const std::vector<std::string>& overrides) {
   return c;
 }
 
-namespace {
-template <class T, std::size_t N>
-void emit_seq(YAML::Emitter& e, const std::array<T, N>& a) {
-  e << YAML::Flow << YAML::BeginSeq;
-  for (const T& v : a) e << v;
-  e << YAML::EndSeq;
-}
-}  // namespace
-
-std::string to_yaml(const RenderConfig& c) {
-  YAML::Emitter e;
-  e.SetDoublePrecision(17);
-  e << YAML::BeginMap;
-  e << YAML::Key << "scene" << YAML::Value << YAML::BeginMap << YAML::Key << "objects"
-    << YAML::Value << YAML::BeginSeq;
+void write_render_config(YamlWriter& w, const RenderConfig& c) {
+  w.begin_map();
+  w.key("scene").begin_map().key("objects").begin_seq();
   for (const auto& o : c.objects) {
-    e << YAML::BeginMap;
-    e << YAML::Key << "shape" << YAML::Value << to_string(o.shape);
+    w.begin_map();
+    w.key("shape").value(to_string(o.shape));
     if (o.shape == ShapeKind::Mesh) {
-      e << YAML::Key << "mesh" << YAML::Value << o.mesh.string();
+      w.key("mesh").value(o.mesh.string());
     } else {
-      e << YAML::Key << "size" << YAML::Value << YAML::Flow << o.size;
-      if (o.shape == ShapeKind::Glyph) e << YAML::Key << "text" << YAML::Value << o.text;
+      w.key("size").flow(o.size);
+      if (o.shape == ShapeKind::Glyph) w.key("text").value(o.text);
     }
-    e << YAML::Key << "position" << YAML::Value;
-    emit_seq(e, o.position);
-    e << YAML::Key << "rotation" << YAML::Value;
-    emit_seq(e, o.rotation);
-    e << YAML::Key << "scale" << YAML::Value << o.scale;
-    e << YAML::Key << "albedo" << YAML::Value << o.albedo;
-    if (o.tessellation > 0) e << YAML::Key << "tessellation" << YAML::Value << o.tessellation;
-    e << YAML::EndMap;
+    w.key("position").flow(o.position);
+    w.key("rotation").flow(o.rotation);
+    w.key("scale").value(o.scale);
+    w.key("albedo").value(o.albedo);
+    if (o.tessellation > 0) w.key("tessellation").value(o.tessellation);
+    w.end_map();
   }
-  e << YAML::EndSeq << YAML::EndMap;
-  e << YAML::Key << "wall" << YAML::Value << YAML::BeginMap << YAML::Key << "size" << YAML::Value;
-  emit_seq(e, c.wall.size);
-  e << YAML::Key << "albedo" << YAML::Value << c.wall.albedo;
-  e << YAML::Key << "interreflect" << YAML::Value << c.wall.interreflect << YAML::EndMap;
-  e << YAML::Key << "capture" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "mode" << YAML::Value << to_string(c.capture.mode);
-  e << YAML::Key << "grid" << YAML::Value;
-  emit_seq(e, c.capture.grid);
-  e << YAML::Key << "extent" << YAML::Value;
-  emit_seq(e, c.capture.extent);
+  w.end_seq().end_map();
+  w.key("wall").begin_map().key("size").flow(c.wall.size);
+  w.key("albedo").value(c.wall.albedo);
+  w.key("interreflect").value(c.wall.interreflect).end_map();
+  w.key("capture").begin_map();
+  w.key("mode").value(to_string(c.capture.mode));
+  w.key("grid").flow(c.capture.grid);
+  w.key("extent").flow(c.capture.extent);
   if (c.capture.mode == CapturePairing::Exhaustive) {
-    e << YAML::Key << "laser_grid" << YAML::Value;
-    emit_seq(e, c.capture.laser_grid);
-    e << YAML::Key << "laser_extent" << YAML::Value;
-    emit_seq(e, c.capture.laser_extent);
+    w.key("laser_grid").flow(c.capture.laser_grid);
+    w.key("laser_extent").flow(c.capture.laser_extent);
   }
   if (c.capture.mode == CapturePairing::Single) {
-    e << YAML::Key << "laser_spot" << YAML::Value;
-    emit_seq(e, c.capture.laser_spot);
+    w.key("laser_spot").flow(c.capture.laser_spot);
   }
-  e << YAML::Key << "laser_position" << YAML::Value;
-  emit_seq(e, c.capture.laser_position);
-  e << YAML::Key << "sensor_position" << YAML::Value;
-  emit_seq(e, c.capture.sensor_position);
-  e << YAML::EndMap;
-  e << YAML::Key << "time" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "bins" << YAML::Value << c.time.bins;
-  e << YAML::Key << "bin_width" << YAML::Value << c.time.bin_width;
-  e << YAML::Key << "start" << YAML::Value << c.time.start;
-  e << YAML::Key << "include_device_legs" << YAML::Value << c.time.include_device_legs;
-  e << YAML::EndMap;
-  e << YAML::Key << "render" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "method" << YAML::Value << to_string(c.render.method);
-  e << YAML::Key << "samples" << YAML::Value << c.render.samples;
-  e << YAML::Key << "time_budget" << YAML::Value << c.render.time_budget;
-  e << YAML::Key << "seed" << YAML::Value << c.render.seed;
-  e << YAML::Key << "visibility" << YAML::Value << c.render.visibility;
-  e << YAML::Key << "visibility_shortcuts" << YAML::Value << c.render.visibility_shortcuts;
-  e << YAML::Key << "allocation" << YAML::Value
-    << (c.render.proportional_allocation ? "proportional" : "uniform");
-  e << YAML::Key << "guide_rays" << YAML::Value << c.render.guide_rays;
-  e << YAML::Key << "max_bounces" << YAML::Value << c.render.max_order;
-  e << YAML::Key << "bounces" << YAML::Value << YAML::Flow << YAML::BeginSeq << c.render.min_order
-    << c.render.max_order << YAML::EndSeq;
-  e << YAML::EndMap;
-  e << YAML::Key << "output" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "path" << YAML::Value << c.output.path.string();
-  e << YAML::Key << "previews" << YAML::Value << c.output.previews;
-  e << YAML::Key << "per_order" << YAML::Value << c.output.per_order << YAML::EndMap;
-  e << YAML::Key << "ground_truth" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "enabled" << YAML::Value << c.ground_truth.enabled;
-  e << YAML::Key << "resolution" << YAML::Value;
-  emit_seq(e, c.ground_truth.resolution);
-  e << YAML::Key << "extent" << YAML::Value;
-  emit_seq(e, c.ground_truth.extent);
-  e << YAML::EndMap;
-  e << YAML::Key << "sensor" << YAML::Value;
-  emit_sensor_config(e, c.sensor);
-  e << YAML::EndMap;
-  return e.c_str();
+  w.key("laser_position").flow(c.capture.laser_position);
+  w.key("sensor_position").flow(c.capture.sensor_position);
+  w.end_map();
+  w.key("time").begin_map();
+  w.key("bins").value(c.time.bins);
+  w.key("bin_width").value(c.time.bin_width);
+  w.key("start").value(c.time.start);
+  w.key("include_device_legs").value(c.time.include_device_legs);
+  w.end_map();
+  w.key("render").begin_map();
+  w.key("method").value(to_string(c.render.method));
+  w.key("samples").value(c.render.samples);
+  w.key("time_budget").value(c.render.time_budget);
+  w.key("seed").value(c.render.seed);
+  w.key("visibility").value(c.render.visibility);
+  for (const auto& [estimator, options] : c.render.estimator_options) options->write(w);
+  w.key("max_bounces").value(c.render.max_order);
+  w.key("bounces").begin_flow_seq().value(c.render.min_order).value(c.render.max_order).end_seq();
+  w.end_map();
+  w.key("output").begin_map();
+  w.key("path").value(c.output.path.string());
+  w.key("previews").value(c.output.previews);
+  w.key("per_order").value(c.output.per_order).end_map();
+  w.key("ground_truth").begin_map();
+  w.key("enabled").value(c.ground_truth.enabled);
+  w.key("resolution").flow(c.ground_truth.resolution);
+  w.key("extent").flow(c.ground_truth.extent);
+  w.end_map();
+  w.key("sensor");
+  write_sensor_config(w, c.sensor);
+  w.end_map();
+}
+
+std::string to_yaml(const RenderConfig& c) {
+  YamlWriter w(kExactDigits);
+  write_render_config(w, c);
+  return w.str();
 }
 
 }  // namespace ellipsis

@@ -24,6 +24,7 @@
 
 #include "ellipsis/core/config_node.h"
 #include "ellipsis/io/capture.h"
+#include "ellipsis/io/scene_info.h"
 
 namespace ellipsis {
 
@@ -94,12 +95,9 @@ void crop_time(Capture& capture, double t_min, double t_max, int max_bins);
 void crop_scan(Capture& capture, int ix0, int iy0, int nx, int ny);
 
 // Photon-count steps (photon_preprocess.cpp).
-// The SPAD parameters a capture's scene_info records (sensor: model spad): whether it detected
-// per pulse (dead_time > 0) and its pulses; nullopt without a spad sensor entry.
-struct RecordedSensor {
-  bool per_pulse = false;
-  double pulses = 0.0;
-};
+// The SPAD parameters a capture's scene_info records (io/scene_info.h stored_sensor): whether it
+// detected per pulse (dead_time > 0) and its pulses; nullopt without a spad sensor entry.
+using RecordedSensor = StoredSensor;
 std::optional<RecordedSensor> recorded_sensor(const Capture& capture);
 // Coates (1968): the incident expected photons of bin j from first-photon counts c over N
 // pulses, lambda_j = -N ln(1 - c_j / (N - sum_{i<j} c_i)). InputError if a histogram holds more

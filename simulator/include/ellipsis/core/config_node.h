@@ -3,6 +3,10 @@
 // errors: unknown keys (listing the valid ones), wrong types and out-of-range values all throw
 // ConfigError naming file:line:column. Typed config structs are built from ConfigNodes in their
 // parse functions (render_config.cpp, the reconstruction options); nothing else sees YAML.
+//
+// Valid keys are the keys a parser asks for: every child()/has()/get_* of a map is noted in the
+// document, and a parser ends each section with reject_unread_keys(), which refuses any key of
+// that map no parser asked for and lists the asked ones. So no list of keys is kept by hand.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -10,6 +14,7 @@
 #include <array>
 #include <filesystem>
 #include <initializer_list>
+#include <map>
 #include <memory>
 #include <optional>
 #include <span>
@@ -26,6 +31,9 @@ class ConfigDocument {
  public:
   // Parses `path`; InputError if missing, ConfigError (with line:column) if malformed.
   static std::shared_ptr<ConfigDocument> load_file(const std::filesystem::path& path);
+  // The same, then apply_override for each of `overrides` in order (the `--set` of every command).
+  static std::shared_ptr<ConfigDocument> load_file(const std::filesystem::path& path,
+                                                   const std::vector<std::string>& overrides);
   // Parses text; `name` is what error messages call it.
   static std::shared_ptr<ConfigDocument> load_string(const std::string& text,
                                                      const std::string& name);
@@ -44,11 +52,19 @@ class ConfigDocument {
   // Where a node came from: an override's description, or the file with its line:column.
   SourceLocation locate(const YAML::Node& node) const;
 
+  // Notes that a parser asked for `key` of the map at dotted path `path` (ConfigNode::child).
+  void note_asked(const std::string& path, std::string_view key) const;
+  // The keys asked for at `path`, in the order first asked.
+  std::vector<std::string> asked(const std::string& path) const;
+
  private:
   YAML::Node m_root;
   std::string m_name;
   std::filesystem::path m_base_dir;
   std::vector<std::pair<YAML::Node, std::string>> m_overrides;  // value node, "--set ..." text
+  // Per map path, the keys asked for. Parsing a document is single-threaded; the record is not
+  // part of the document's value, hence mutable.
+  mutable std::map<std::string, std::vector<std::string>, std::less<>> m_asked;
 };
 
 class ConfigNode {
@@ -68,9 +84,11 @@ class ConfigNode {
   SourceLocation location() const;
   const ConfigDocument& document() const { return *m_doc; }
 
-  // Requires a map (or an absent node) whose keys are all among `valid`; otherwise ConfigError
-  // at the first unknown key, listing the valid keys.
-  void expect_keys(std::initializer_list<std::string_view> valid) const;
+  // Call after a section is parsed: requires a map (or an absent node) whose keys were all asked
+  // for (child, has, get_*); otherwise ConfigError at the first key no parser read, listing
+  // the valid keys, i.e. those asked for.
+  void reject_unread_keys() const;
+  // has, child and every get_* note `key` as asked for (a valid key of this map).
   bool has(std::string_view key) const;
   ConfigNode child(std::string_view key) const;  // undefined node if absent
   ConfigNode element(std::size_t i) const;       // sequence element

@@ -10,14 +10,13 @@
 // Hz, exposure s, dark-count rate Hz, areas m^2.
 #pragma once
 
-#include <yaml-cpp/yaml.h>
-
 #include <cstdint>
 #include <filesystem>
 #include <string>
 
 #include "ellipsis/core/config_node.h"
 #include "ellipsis/core/error.h"
+#include "ellipsis/core/yaml_writer.h"
 
 namespace ellipsis {
 
@@ -95,6 +94,8 @@ SensorConfig parse_sensor_config(const ConfigNode& node);
 // The resolved section as a YAML map (every key that applies, defaults filled in): written into
 // the resolved config and, for spad sensors, into scene_info under `sensor`. Parsing it back
 // gives the same SensorConfig.
-void emit_sensor_config(YAML::Emitter& e, const SensorConfig& sensor);
+void write_sensor_config(YamlWriter& w, const SensorConfig& sensor);
+// The same keys into a map the caller has opened (scene_info adds `derived` to them).
+void write_sensor_config_keys(YamlWriter& w, const SensorConfig& sensor);
 
 }  // namespace ellipsis

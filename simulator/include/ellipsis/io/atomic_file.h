@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string_view>
 
 namespace ellipsis {
 
@@ -23,6 +24,10 @@ class AtomicFile {
   std::filesystem::path m_temp;
   bool m_committed = false;
 };
+
+// Writes `text` to `path` atomically (an AtomicFile); RuntimeError "cannot write 'PATH'" when
+// the write fails. Reports, configs and JSON files of every room go through it.
+void write_text_atomically(const std::filesystem::path& path, std::string_view text);
 
 // The same for a directory of files (an x-t streak set): fill temp_path(), then commit() moves it
 // to the target. An existing target is first renamed aside and removed only after the new

@@ -30,6 +30,18 @@ std::string tal_scene_info_problem(const std::string& scene_info);
 std::vector<std::pair<int, double>> stored_order_energy(const std::string& scene_info);
 // The `order` of a per-order capture (OUT.order<n>.h5); nullopt when absent.
 std::optional<int> stored_order(const std::string& scene_info);
+// The same scene_info with `order: <order>` added (the scene_info of OUT.order<n>.h5).
+std::string scene_info_with_order(const std::string& scene_info, int order);
+
+// The SPAD parameters a scene_info records (its `sensor` entry with model spad): whether it
+// detected per pulse (dead_time > 0) and its pulses (`derived.pulses`, 0 when absent); nullopt
+// without a spad sensor entry.
+struct StoredSensor {
+  bool per_pulse = false;
+  double pulses = 0.0;
+};
+std::optional<StoredSensor> stored_sensor(const std::string& scene_info);
+
 // scene_info made readable by tal, for writers of the tal layout: unchanged when
 // tal_scene_info_problem is empty; an older file's own `config` entry moves to `ellipsis_config`
 // (dropped if that key exists already); text that is not a YAML mapping is kept as the string

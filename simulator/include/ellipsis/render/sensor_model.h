@@ -11,8 +11,6 @@
 // thread count.
 #pragma once
 
-#include <yaml-cpp/yaml.h>
-
 #include <filesystem>
 #include <string>
 
@@ -64,8 +62,8 @@ class SensorModel {
 };
 
 // scene_info's `sensor` entry: the resolved section plus the derived values.
-void emit_sensor_summary(YAML::Emitter& e, const SensorConfig& config,
-                         const SensorSummary& summary);
+void write_sensor_summary(YamlWriter& w, const SensorConfig& config,
+                          const SensorSummary& summary);
 
 // OUT.h5 -> OUT.mean.h5 (the expected counts beside a spad capture).
 std::filesystem::path sensor_mean_path(const std::filesystem::path& capture_path);

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +14,8 @@
 #include "ellipsis/core/config_node.h"
 #include "ellipsis/core/error.h"
 #include "ellipsis/core/sensor_config.h"
+#include "ellipsis/core/yaml_writer.h"
+#include "ellipsis/scene/estimator_options.h"
 
 namespace ellipsis {
 
@@ -69,17 +72,10 @@ struct RenderSettings {
   double time_budget = 0.0;  // seconds; > 0: progressive until spent
   unsigned long long seed = 0;
   bool visibility = true;
-  // Skip occlusion rays where they provably cannot be blocked (ellipsoidal.cpp): one planar
-  // scene, or a single convex object. false forces a ray per connection (for checks).
-  bool visibility_shortcuts = true;
-  // Ellipsoidal only. Proportional: a scan point's samples x (bins it can reach) are spread
-  // over its bins in proportion to each bin's estimated signal (at least one each), so
-  // `samples` is the mean per bin; uniform: exactly `samples` in every reachable bin.
-  bool proportional_allocation = true;
-  // Ellipsoidal only, with visibility: at most this many rays from a coarse lattice of scan
-  // points to the triangles' centroids, which steer the triangle choice away from hidden
-  // triangles (an importance heuristic; the estimate stays unbiased). 0 turns it off.
-  long long guide_rays = 1500000;
+  // The keys that one estimator reads, parsed by the estimator's own unit
+  // (scene/estimator_options.h), by estimator name; render/ellipsoidal_options.h holds the
+  // ellipsoidal estimator's (allocation, guide_rays, visibility_shortcuts).
+  std::map<std::string, std::shared_ptr<const EstimatorOptions>> estimator_options;
   // Path orders rendered, inclusive (order = surface interactions, l -> x -> s is 3): paths up
   // to max_order are traced, orders below min_order are traced through but not recorded.
   // render.max_bounces sets max_order; render.bounces: [min, max] filters exact orders.
@@ -129,7 +125,9 @@ RenderConfig load_render_config(const std::filesystem::path& path,
 RenderConfig default_render_config(const std::vector<std::string>& overrides = {});
 std::filesystem::path default_config_path();
 
-// The fully resolved config as YAML (every key, defaults filled in).
+// The fully resolved config as YAML (every key, defaults filled in), every double exact.
 std::string to_yaml(const RenderConfig& config);
+// The same map written into `w` (scene_info writes it under `ellipsis_config`).
+void write_render_config(YamlWriter& w, const RenderConfig& config);
 
 }  // namespace ellipsis

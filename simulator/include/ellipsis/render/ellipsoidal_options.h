@@ -1,0 +1,34 @@
+// The ellipsoidal estimator's own keys of the `render` section, parsed by its unit
+// (ellipsoidal_options.cpp, registered in scene/estimator_options.h) and read by
+// ellipsoidal.cpp. docs/configuration.md lists them.
+#pragma once
+
+#include "ellipsis/scene/estimator_options.h"
+#include "ellipsis/scene/render_config.h"
+
+namespace ellipsis {
+
+struct EllipsoidalOptions final : EstimatorOptions {
+  // visibility_shortcuts: skip occlusion rays where they provably cannot be blocked
+  // (ellipsoidal.cpp): one planar scene, or a single convex object. false forces a ray per
+  // connection (for checks).
+  bool visibility_shortcuts = true;
+  // allocation: proportional: a scan point's samples x (bins it can reach) are spread over its
+  // bins in proportion to each bin's estimated signal (at least one each), so `samples` is the
+  // mean per bin; uniform: exactly `samples` in every reachable bin.
+  bool proportional_allocation = true;
+  // guide_rays (with visibility): at most this many rays from a coarse lattice of scan points to
+  // the triangles' centroids, which steer the triangle choice away from hidden triangles (an
+  // importance heuristic; the estimate stays unbiased). 0 turns it off.
+  long long guide_rays = 1500000;
+
+  void write(YamlWriter& w) const override;
+};
+
+// Reads the keys above from the `render` section (their defaults when absent).
+EllipsoidalOptions parse_ellipsoidal_options(const ConfigNode& render);
+
+// The options `config` was parsed with; the defaults for a config built in code.
+const EllipsoidalOptions& ellipsoidal_options(const RenderConfig& config);
+
+}  // namespace ellipsis

@@ -1,0 +1,63 @@
+// The ellipsoidal estimator's own keys (render/ellipsoidal_options.cpp): parsed through the
+// estimator options registry with the rest of the render section, their defaults, their
+// round trip through the resolved config, and located errors.
+#include <gtest/gtest.h>
+
+#include "ellipsis/render/ellipsoidal_options.h"
+#include "ellipsis/scene/render_config.h"
+
+namespace ellipsis {
+namespace {
+
+RenderConfig parse(const std::string& text) {
+  return parse_render_config(ConfigNode::root(ConfigDocument::load_string(text, "test.yaml")));
+}
+
+std::string config_error(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ConfigError thrown";
+  return {};
+}
+
+TEST(EllipsoidalOptions, SamplingKeys) {
+  const RenderConfig d = parse("");
+  EXPECT_TRUE(ellipsoidal_options(d).proportional_allocation);
+  EXPECT_EQ(ellipsoidal_options(d).guide_rays, 1500000);
+  EXPECT_TRUE(ellipsoidal_options(d).visibility_shortcuts);
+  const RenderConfig u =
+      parse("render: {allocation: uniform, guide_rays: 0, visibility_shortcuts: false}\n");
+  EXPECT_FALSE(ellipsoidal_options(u).proportional_allocation);
+  EXPECT_EQ(ellipsoidal_options(u).guide_rays, 0);
+  EXPECT_FALSE(ellipsoidal_options(u).visibility_shortcuts);
+  const RenderConfig back = parse(to_yaml(u));
+  EXPECT_FALSE(ellipsoidal_options(back).proportional_allocation);
+  EXPECT_EQ(ellipsoidal_options(back).guide_rays, 0);
+  EXPECT_FALSE(ellipsoidal_options(back).visibility_shortcuts);
+  const std::string msg = config_error("render:\n  allocation: even\n");
+  EXPECT_NE(msg.find("test.yaml:2:15"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("proportional"), std::string::npos) << msg;  // the choices are listed
+  const std::string range = config_error("render: {guide_rays: -1}\n");
+  EXPECT_NE(range.find("out of range"), std::string::npos) << range;
+}
+
+// A config built in code (no parse) renders with the defaults.
+TEST(EllipsoidalOptions, DefaultsWithoutParsing) {
+  const RenderConfig c;
+  EXPECT_TRUE(ellipsoidal_options(c).proportional_allocation);
+  EXPECT_EQ(ellipsoidal_options(c).guide_rays, 1500000);
+}
+
+// The render section's valid keys, listed on an unknown one, include the estimator's keys.
+TEST(EllipsoidalOptions, UnknownKeyListsTheEstimatorsKeys) {
+  const std::string msg = config_error("render: {guide_ray: 5}\n");
+  EXPECT_NE(msg.find("unknown key 'guide_ray' in 'render'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("guide_rays"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("allocation"), std::string::npos) << msg;
+}
+
+}  // namespace
+}  // namespace ellipsis
