@@ -122,12 +122,10 @@ Volume phasor_reconstruct(const Capture& prepared, const PhasorOptions& opts) {
       detail::phasor_band(opts, confocal_layout(prepared, "pf"),
                           [&](int m) { return confocal_layout(prepared, "pf", m); });
   const ConfocalLayout& L = pb.layout;
-  const std::vector<int>& band = pb.q;
-  const double df = pb.df;
   const int nx = L.nx, ny = L.ny, K = L.m, px = 2 * nx, py = 2 * ny;
   const int nz = L.j1 - L.j0;
   const double pi = std::numbers::pi;
-  const int nq = int(band.size());
+  const int nq = int(pb.q.size());
 
   // Time spectra of the (weighted) histograms.
   const int kc = K / 2 + 1;
@@ -167,7 +165,7 @@ Volume phasor_reconstruct(const Capture& prepared, const PhasorOptions& opts) {
       float* re = acc.data() + std::size_t(2) * (ky - ky0) * nz;
       float* im = re + nz;
       for (int b = 0; b < nq; ++b) {
-        const double f = band[b] * df, lam = 1.0 / (2.0 * f);
+        const double f = pb.q[b] * pb.df, lam = 1.0 / (2.0 * f);
         const double Kq = 4.0 * pi * f;
         const double k2 = Kq * Kq - 4.0 * pi * pi * (ux * ux + uy * uy);
         if (k2 <= 0.0) continue;  // evanescent

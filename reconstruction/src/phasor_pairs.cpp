@@ -43,12 +43,10 @@ Volume phasor_reconstruct_pairs(const Capture& prepared, const PhasorOptions& op
     return sensor_grid_layout(prepared, "pf", m);
   });
   const ConfocalLayout& L = pb.layout;
-  const std::vector<int>& band = pb.q;
-  const double df = pb.df;
   const int nx = L.nx, ny = L.ny, K = L.m, px = 2 * nx, py = 2 * ny;
   const int nz = L.j1 - L.j0;
   const double pi = std::numbers::pi;
-  const int nq = int(band.size());
+  const int nq = int(pb.q.size());
 
   Volume V = make_layout_volume(L);  // depths z = (j + 0.5) dt / 2, as for confocal captures
   const std::size_t plane = std::size_t(px) * py, S = std::size_t(nx) * ny;
@@ -79,7 +77,7 @@ Volume phasor_reconstruct_pairs(const Capture& prepared, const PhasorOptions& op
     phasor_wall_fields(pb, spec.data(), field.data());
 
     for (int b = 0; b < nq; ++b) {
-      const double f = band[b] * df, lam = 1.0 / f, Kq = 2.0 * pi * f;
+      const double f = pb.q[b] * pb.df, lam = 1.0 / f, Kq = 2.0 * pi * f;
       const fft::cfloat* A = field.data() + b * plane;
       for (int z0 = 0; z0 < nz; z0 += kPlaneBlock) {
         const int planes = std::min(kPlaneBlock, nz - z0);

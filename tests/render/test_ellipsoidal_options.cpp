@@ -5,23 +5,13 @@
 
 #include "ellipsis/render/ellipsoidal_options.h"
 #include "ellipsis/scene/render_config.h"
+#include "scene/config_test_util.h"
 
 namespace ellipsis {
 namespace {
 
-RenderConfig parse(const std::string& text) {
-  return parse_render_config(ConfigNode::root(ConfigDocument::load_string(text, "test.yaml")));
-}
-
-std::string config_error(const std::string& text) {
-  try {
-    parse(text);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no ConfigError thrown";
-  return {};
-}
+RenderConfig parse(const std::string& text) { return test::parse_config(text); }
+std::string config_error(const std::string& text) { return test::config_error_of(text); }
 
 TEST(EllipsoidalOptions, SamplingKeys) {
   const RenderConfig d = parse("");

@@ -9,6 +9,7 @@
 #include "ellipsis/scene/glyph_font.h"
 #include "ellipsis/scene/glyph.h"
 #include "ellipsis/scene/scene.h"
+#include "scene/config_test_util.h"
 
 namespace ellipsis {
 namespace {
@@ -92,19 +93,10 @@ TEST(Glyph, ReadsCorrectlyFromTheWall) {
   EXPECT_THROW(make_glyph('?', 1, 1, 1), std::invalid_argument);
 }
 
-RenderConfig parse(const std::string& text) {
-  auto doc = ConfigDocument::load_string(text, "glyph.yaml");
-  return parse_render_config(ConfigNode::root(doc));
-}
+RenderConfig parse(const std::string& text) { return test::parse_config(text, {}, "glyph.yaml"); }
 
 std::string config_error(const std::string& text) {
-  try {
-    parse(text);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no ConfigError for " << text;
-  return {};
+  return test::config_error_of(text, "glyph.yaml");
 }
 
 TEST(Glyph, ConfigKeysAndErrors) {

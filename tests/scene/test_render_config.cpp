@@ -6,14 +6,13 @@
 #include <fstream>
 
 #include "ellipsis/scene/render_config.h"
+#include "scene/config_test_util.h"
 
 namespace ellipsis {
 namespace {
 
 RenderConfig parse(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  auto doc = ConfigDocument::load_string(text, "test.yaml");
-  for (const auto& o : overrides) doc->apply_override(o);
-  return parse_render_config(ConfigNode::root(doc));
+  return test::parse_config(text, overrides);
 }
 
 // Runs `f`, expects a ConfigError, returns its message.

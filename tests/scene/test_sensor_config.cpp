@@ -7,25 +7,16 @@
 #include <fstream>
 
 #include "ellipsis/scene/render_config.h"
+#include "scene/config_test_util.h"
 
 namespace ellipsis {
 namespace {
 
 RenderConfig parse(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  auto doc = ConfigDocument::load_string(text, "test.yaml");
-  for (const auto& o : overrides) doc->apply_override(o);
-  return parse_render_config(ConfigNode::root(doc));
+  return test::parse_config(text, overrides);
 }
 
-std::string config_error(const std::string& text) {
-  try {
-    parse(text);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no ConfigError for:\n" << text;
-  return {};
-}
+std::string config_error(const std::string& text) { return test::config_error_of(text); }
 
 TEST(SensorConfig, DefaultIsTheIdealSensor) {
   EXPECT_FALSE(parse("").sensor.spad());

@@ -1,7 +1,9 @@
 // The estimator interface and registry. An estimator is one unit (one .cpp) that registers
 // itself by name, as the CLI's subcommands do (apps/ellipsis/command.h): render.method picks it
-// from the registry, and its factory reads the options it takes from the typed config. It sees
-// a scene, the capture geometry and film rows; it never parses YAML.
+// from the registry, and its factory builds it from the typed config. Keys only it reads are
+// parsed by its own options unit, registered in scene/estimator_options.h (the ellipsoidal
+// estimator's: render/ellipsoidal_options.h). It sees a scene, the capture geometry and film
+// rows; it never parses YAML.
 //
 // The unit of work is a block of consecutive pairs that share one laser spot (confocal: one
 // pair; single and exhaustive: a run of sensor spots of one laser), so an estimator may reuse
