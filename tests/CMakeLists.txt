@@ -59,8 +59,11 @@ ellipsis_room_tests(test_recon recon ellipsis_recon ellipsis_render)
 # test_plot decodes the views (OpenCV) independently of the writer.
 ellipsis_room_tests(test_plot plot ellipsis_plot ellipsis::opencv)
 # test_apps decodes the PNGs and the video of `ellipsis plot` (OpenCV) independently of the
-# writer, and corrupts files through the raw HDF5 API (tests/io/corrupt_hdf5.h).
-ellipsis_room_tests(test_apps apps ellipsis_datasets ellipsis_io ellipsis::opencv ellipsis::hdf5)
+# writer, and corrupts files through the raw HDF5 API (tests/io/corrupt_hdf5.h). It links render
+# as the program does: the estimators' option parsers (scene/estimator_options.h) register from
+# there, and the sampled configs it parses carry their keys.
+ellipsis_room_tests(test_apps apps ellipsis_datasets ellipsis_render ellipsis_io ellipsis::opencv
+                    ellipsis::hdf5)
 if(TARGET test_apps)
   add_dependencies(test_apps ellipsis)
 endif()
