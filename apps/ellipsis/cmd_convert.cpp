@@ -2,7 +2,8 @@
 //                         [--delta-t M] [--t-start M] [--extent EX,EY]
 // Converts a capture between the tal layout (.h5), the Zaragoza layout (.hdf5), Stanford .mat
 // and EXR x-t streak sets (a directory). Refusals (what OUT's format cannot hold) are exit
-// status 2 with the reason, and nothing is written; what a write changes goes to stderr.
+// status 2 with the reason, and nothing is written; what a write changes goes to stderr. A tal
+// capture's per-order siblings (OUT.order<n>.h5) go onto the Zaragoza bounce axis.
 #include <fmt/format.h>
 
 #include <array>
@@ -31,6 +32,12 @@ int run_convert(ConvertArgs& a, const CLI::App& sub) {
     fmt::print(stderr, "ellipsis convert: {} -> {}: {}\n", r.from, r.to,
                r.changes.empty() ? "exact" : "changed:");
     for (const std::string& change : r.changes) fmt::print(stderr, "  - {}\n", change);
+  }
+  if (!a.quiet && !r.order_files.empty()) {
+    std::string files;
+    for (const auto& f : r.order_files) files += (files.empty() ? "" : ", ") + f.filename().string();
+    fmt::print(stderr, "ellipsis convert: orders {}-{} on the bounce axis (slice n-2 = order n) from {}\n",
+               r.first_order, r.first_order + int(r.order_files.size()) - 1, files);
   }
   for (const auto& p : r.written) fmt::print("{}\n", p.string());
   return 0;

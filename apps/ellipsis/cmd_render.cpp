@@ -8,6 +8,7 @@
 #include "ellipsis/io/capture_file.h"
 #include "ellipsis/io/capture_stream.h"
 #include "ellipsis/io/ground_truth.h"
+#include "ellipsis/io/scene_info.h"
 #include "ellipsis/render/memory_plan.h"
 #include "ellipsis/render/previews.h"
 #include "ellipsis/render/renderer.h"
@@ -50,19 +51,39 @@ int run_render(const RenderArgs& a) {
   const bool streamed = renders_by_slab(config);
   check_render_fits(config, streamed, out);
   RenderResult result;
+  std::vector<std::filesystem::path> written{out};
   if (streamed) {
-    CaptureStreamWriter writer(render_header(config), out);
-    result = render(config, options, [&](std::size_t laser, const float* slab) {
-      writer.write_laser_slab(laser, slab);
-    });
-    writer.commit();
+    // With per_order, each order's part of a slab streams to its own OUT.order<n>.h5; the sum
+    // and the orders appear together or not at all (commit_together).
+    const Capture header = render_header(config);
+    std::vector<std::unique_ptr<CaptureStreamWriter>> writers;
+    writers.push_back(std::make_unique<CaptureStreamWriter>(header, out));
+    const int first = config.render.min_order;
+    if (config.output.per_order)
+      for (int n = first; n <= config.render.max_order; ++n) {
+        Capture h = header;
+        h.scene_info = with_stored_order(header.scene_info, n);
+        writers.push_back(std::make_unique<CaptureStreamWriter>(h, order_capture_path(out, n)));
+        written.push_back(writers.back()->path());
+      }
+    OrderSlabSink order_sink;
+    if (config.output.per_order)
+      order_sink = [&](std::size_t laser, int order, const float* slab) {
+        writers[std::size_t(order - first) + 1]->write_laser_slab(laser, slab);
+      };
+    result = render(
+        config, options,
+        [&](std::size_t laser, const float* slab) { writers[0]->write_laser_slab(laser, slab); },
+        order_sink);
+    std::vector<CaptureStreamWriter*> all;
+    for (auto& w : writers) all.push_back(w.get());
+    commit_together(all);
   } else {
     result = render(config, options);
     write_tal_capture(result.capture, out);
   }
   for (const auto& w : result.stats.warnings) fmt::print(stderr, "ellipsis: warning: {}\n", w);
 
-  std::vector<std::filesystem::path> written{out};
   if (config.sensor.spad()) {  // the expected counts beside the measured ones
     const auto mean_path = sensor_mean_path(out);
     write_tal_capture(result.mean, mean_path);

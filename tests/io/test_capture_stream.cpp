@@ -194,5 +194,49 @@ TEST_F(CaptureStreamTest, RefusesAnInconsistentHeaderBeforeCreatingAnything) {
   EXPECT_FALSE(std::filesystem::exists(dir() / "new"));
 }
 
+// A capture and its per-order siblings commit together: all appear, or (a missing slab in one,
+// a rename that fails after another was renamed) none does and no temporary is left.
+TEST_F(CaptureStreamTest, CommitTogetherIsAllOrNone) {
+  const Capture c = test::make_mode_capture(CaptureMode::Exhaustive, 2, 1, 3, 2, 4);
+  const auto a = dir() / "a.h5", b = dir() / "a.order3.h5";
+  {
+    CaptureStreamWriter wa(header_of(c), a), wb(header_of(c), b);
+    for (std::size_t l = 0; l < 2; ++l) wa.write_laser_slab(l, slab_of(c, l));
+    wb.write_laser_slab(0, slab_of(c, 0));  // laser 1 missing
+    EXPECT_THROW(commit_together({&wa, &wb}), RuntimeError);
+    EXPECT_FALSE(std::filesystem::exists(a));
+    EXPECT_FALSE(std::filesystem::exists(b));
+  }
+  EXPECT_EQ(entries(), 0u);
+
+  // b's target is a non-empty directory: its rename fails after a's succeeded, and a goes again.
+  std::filesystem::create_directories(b / "keep");
+  {
+    CaptureStreamWriter wa(header_of(c), a), wb(header_of(c), b);
+    for (std::size_t l = 0; l < 2; ++l) {
+      wa.write_laser_slab(l, slab_of(c, l));
+      wb.write_laser_slab(l, slab_of(c, l));
+    }
+    EXPECT_THROW(commit_together({&wa, &wb}), RuntimeError);
+    EXPECT_FALSE(std::filesystem::exists(a));
+    EXPECT_TRUE(std::filesystem::is_directory(b / "keep"));
+  }
+  EXPECT_EQ(entries(), 1u);  // the directory only
+  std::filesystem::remove_all(b);
+
+  {
+    CaptureStreamWriter wa(header_of(c), a), wb(header_of(c), b);
+    for (std::size_t l = 0; l < 2; ++l) {
+      wa.write_laser_slab(l, slab_of(c, l));
+      wb.write_laser_slab(l, slab_of(c, l));
+    }
+    commit_together({&wa, &wb});
+    EXPECT_EQ(wb.path(), b);
+  }
+  EXPECT_EQ(entries(), 2u);
+  EXPECT_EQ(read_capture(a).H, c.H);
+  EXPECT_EQ(read_capture(b).H, c.H);
+}
+
 }  // namespace
 }  // namespace ellipsis

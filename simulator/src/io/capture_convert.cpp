@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 
 #include "ellipsis/core/error.h"
+#include "ellipsis/io/capture_file.h"
+#include "ellipsis/io/capture_orders.h"
 #include "ellipsis/io/exr_file.h"
 #include "ellipsis/io/ground_truth.h"
 
@@ -29,6 +31,22 @@ std::string format_names() {
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
   std::error_code ec;
   return std::filesystem::exists(b, ec) && std::filesystem::equivalent(a, b, ec);
+}
+
+// A tal capture's per-order siblings for the Zaragoza layout's bounce axis (empty for any
+// other pair of formats, and without siblings); refused before anything is written when they
+// do not belong to the capture or the layout cannot hold their orders.
+SiblingOrders zaragoza_orders(const CaptureFormatInfo& from, const CaptureFormatInfo& to,
+                              const Capture& capture, const std::filesystem::path& in) {
+  if (from.name != "tal" || to.name != "zaragoza") return {};
+  SiblingOrders s = read_sibling_orders(capture, in);
+  const int last = s.orders.first + int(s.files.size()) - 1;
+  if (!s.orders.empty() && !capture.confocal() && last > kZaragozaRank7MaxOrder)
+    throw InputError(SourceLocation{s.files.back().string()},
+                     fmt::format("order {}: the {} Zaragoza layout holds orders up to {} (six "
+                                 "bounce slices, the length tal recognises)",
+                                 last, to_string(capture.mode), kZaragozaRank7MaxOrder));
+  return s;
 }
 
 }  // namespace
@@ -54,12 +72,19 @@ ConvertReport convert_capture(const std::filesystem::path& in, const std::filesy
     throw InputError(SourceLocation{in.string()},
                      fmt::format("cannot convert this {} capture to {} ({}): {}", from.name,
                                  to->name, out.string(), joined(refused)));
+  const SiblingOrders siblings = zaragoza_orders(from, *to, capture, in);
   ConvertReport report{from.name, to->name, to->changes(capture), {}};
   if (options.strict && !report.changes.empty())
     throw InputError(SourceLocation{in.string()},
                      fmt::format("--strict: converting to {} would change the capture: {}",
                                  to->name, joined(report.changes)));
-  to->write(capture, out);
+  if (siblings.orders.empty()) {
+    to->write(capture, out);
+  } else {
+    write_zaragoza_capture(capture, out, siblings.orders);
+    report.first_order = siblings.orders.first;
+    report.order_files = siblings.files;
+  }
   report.written.push_back(out);
 
   if (to->name == "exr") {

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <system_error>
 #include <vector>
 
 #include "capture_formats.h"
@@ -45,6 +46,7 @@ struct CaptureStreamWriter::Impl {
   AtomicFile file;            // declared before the writer: the file closes before removal
   std::optional<h5::Writer> writer;
   h5::Id H;
+  bool finished = false;  // closed, complete; not yet renamed unless committed
   bool committed = false;
 
   Impl(const Capture& c, const std::filesystem::path& path)
@@ -103,7 +105,7 @@ struct CaptureStreamWriter::Impl {
   }
 
   void write_slab(std::size_t laser, const float* slab) {
-    if (committed) fail("write_laser_slab after commit");
+    if (finished) fail("write_laser_slab after finish or commit");
     if (laser >= written.size())
       fail(fmt::format("laser spot {} is outside the capture's {} slab(s) ({})", laser,
                        written.size(), to_string(mode)));
@@ -129,14 +131,20 @@ struct CaptureStreamWriter::Impl {
     written[laser] = true;
   }
 
-  void commit() {
-    if (committed) return;
+  void finish() {
+    if (finished) return;
     const std::size_t missing = std::size_t(std::count(written.begin(), written.end(), false));
     if (missing)
       fail(fmt::format("{} of {} laser spot slabs were never written", missing, written.size()));
     buffer = {};
     if (H.reset() < 0) fail("cannot close dataset 'H'");
     writer->close();
+    finished = true;
+  }
+
+  void commit() {
+    if (committed) return;
+    finish();
     file.commit();
     committed = true;
   }
@@ -162,8 +170,28 @@ void CaptureStreamWriter::write_laser_slab(std::size_t laser, const float* slab)
   m_impl->write_slab(laser, slab);
 }
 
+void CaptureStreamWriter::finish() {
+  m_impl->finish();
+}
+
 void CaptureStreamWriter::commit() {
   m_impl->commit();
+}
+
+const std::filesystem::path& CaptureStreamWriter::path() const {
+  return m_impl->target;
+}
+
+void commit_together(const std::vector<CaptureStreamWriter*>& writers) {
+  for (CaptureStreamWriter* w : writers) w->finish();
+  std::size_t done = 0;
+  try {
+    for (; done < writers.size(); ++done) writers[done]->commit();
+  } catch (...) {
+    std::error_code ec;  // best effort: the first error is the one reported
+    for (std::size_t i = 0; i < done; ++i) std::filesystem::remove(writers[i]->path(), ec);
+    throw;
+  }
 }
 
 }  // namespace ellipsis

@@ -82,6 +82,12 @@ std::optional<int> stored_order(const std::string& scene_info) {
   }
 }
 
+std::string with_stored_order(const std::string& scene_info, int order) {
+  YAML::Node root = load_mapping(scene_info).value_or(YAML::Node(YAML::NodeType::Map));
+  root["order"] = order;
+  return emit(root);
+}
+
 std::string tal_readable_scene_info(const std::string& scene_info) {
   if (tal_scene_info_problem(scene_info).empty()) return scene_info;
   if (std::optional<YAML::Node> root = load_mapping(scene_info)) {

@@ -369,6 +369,7 @@ ZaragozaGrid zaragoza_grid(const std::vector<Vec3>& xyz, const std::vector<Vec3>
 // hidden-scene vertex, the three-bounce paths) holds the capture.
 constexpr hsize_t kBounceSlices = 6;
 constexpr hsize_t kCaptureSlice = 1;
+static_assert(kZaragozaRank7MaxOrder == int(kBounceSlices) + 1, "slice k holds order k + 2");
 // Target chunk size of rank-7 data (one time bin of one slice, split along Sy if larger).
 constexpr std::size_t kChunkBytes = std::size_t(4) << 20;
 

@@ -49,6 +49,8 @@ MemoryPlan plan_render_memory(const RenderConfig& c, bool streamed) {
   double working = slab_pairs * bins * double(kFilmBytes * orders + kFloatBytes) + double(kGuideBytes);
   if (!streamed) working += 2 * output;
   if (!streamed && orders > 1) working += orders * output;
+  // Streamed per-order files: each order's float slab and its writer's transposition buffer.
+  if (streamed && c.output.per_order) working += 2 * orders * slab_pairs * bins * kFloatBytes;
   plan.streamed = streamed;
   plan.output_bytes = saturate(output);
   plan.working_bytes = saturate(working);
@@ -71,9 +73,13 @@ void check_render_fits(const RenderConfig& c, bool streamed, const std::filesyst
     while (!dir.empty() && !std::filesystem::exists(dir, ec) && dir != dir.parent_path())
       dir = dir.parent_path();
     const auto space = std::filesystem::space(dir, ec);
-    if (!ec && plan.output_bytes > space.available)
-      throw InputError(fmt::format("{}: the capture would take {}, but {} has {} free; reduce {}",
-                                   output.string(), format_bytes(plan.output_bytes), dir.string(),
+    // per_order: every order's file beside the sum.
+    const std::uint64_t files = c.output.per_order ? 1 + std::uint64_t(c.render.orders()) : 1;
+    const std::uint64_t disk = saturate(double(plan.output_bytes) * double(files));
+    if (!ec && disk > space.available)
+      throw InputError(fmt::format("{}: the capture would take {}{}, but {} has {} free; reduce {}",
+                                   output.string(), format_bytes(disk),
+                                   files > 1 ? " with its per-order files" : "", dir.string(),
                                    format_bytes(space.available), keys_hint(c)));
   }
 }

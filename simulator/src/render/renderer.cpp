@@ -99,20 +99,8 @@ bool renders_by_slab(const RenderConfig& config) {
 Capture order_capture(const RenderResult& result, std::size_t i) {
   Capture c = result.capture;
   c.H = result.order_H.at(i);
-  YAML::Node info = YAML::Load(c.scene_info);
-  info["order"] = result.first_order + int(i);
-  YAML::Emitter e;
-  e.SetDoublePrecision(10);
-  e << info;
-  c.scene_info = e.c_str();
+  c.scene_info = with_stored_order(c.scene_info, result.first_order + int(i));
   return c;
-}
-
-std::filesystem::path order_capture_path(const std::filesystem::path& capture, int order) {
-  std::filesystem::path p = capture;
-  p.replace_filename(fmt::format("{}.order{}{}", capture.stem().string(), order,
-                                 capture.extension().string()));
-  return p;
 }
 
 Capture render_header(const RenderConfig& config) {
@@ -122,7 +110,7 @@ Capture render_header(const RenderConfig& config) {
 }
 
 RenderResult render(const RenderConfig& config, const RenderOptions& options,
-                    const SlabSink& sink) {
+                    const SlabSink& sink, const OrderSlabSink& order_sink) {
   // Sized before anything is allocated (memory_plan.h): refused with the keys to change.
   const bool by_slab = renders_by_slab(config);
   check_render_fits(config, by_slab && sink);
@@ -164,6 +152,8 @@ RenderResult render(const RenderConfig& config, const RenderOptions& options,
   if (!sink && orders > 1) result.order_H.assign(std::size_t(orders), std::vector<float>(npairs * bins));
   TransientFilm film(slab_pairs, geometry.bins, orders);
   std::vector<float> slab(sink ? slab_pairs * bins : 0);
+  std::vector<std::vector<float>> order_slabs(sink && order_sink && orders > 1 ? std::size_t(orders) : 0,
+                                              std::vector<float>(slab_pairs * bins));
 
   // Progressive passes per slab: each pass adds `samples` samples to every pair of the slab,
   // with random streams per (pass, pair), so the result depends on the seed and the number of
@@ -205,12 +195,15 @@ RenderResult render(const RenderConfig& config, const RenderOptions& options,
             throw RuntimeError(fmt::format("non-finite value at pair {} bin {} order {}", first + p,
                                            k, result.first_order + o));
           if (!result.order_H.empty()) result.order_H[std::size_t(o)][(first + p) * bins + k] = float(vo);
+          if (!order_slabs.empty()) order_slabs[std::size_t(o)][p * bins + k] = float(vo);
           v += vo;
         }
         out[p * bins + k] = float(v);
       }
     }
     if (sink) sink(by_slab ? i : 0, slab.data());
+    for (std::size_t o = 0; o < order_slabs.size(); ++o)
+      order_sink(by_slab ? i : 0, result.first_order + int(o), order_slabs[o].data());
   }
   stats.seconds_render = seconds_since(t0);
   for (const auto& h : result.order_H) {

@@ -203,10 +203,6 @@ RenderConfig parse_render_config(const ConfigNode& root) {
     output.child("per_order").fail(fmt::format(
         "per_order needs more than one rendered order (render.bounces is [{}, {}])",
         c.render.min_order, c.render.max_order));
-  if (c.output.per_order && c.capture.mode == CapturePairing::Exhaustive)
-    output.child("per_order").fail(
-        "per_order is not available for exhaustive captures yet (they stream to disk one laser "
-        "spot at a time, the sum of the orders only)");
 
   const ConfigNode gt = root.child("ground_truth");
   gt.expect_keys({"enabled", "resolution", "extent"});

@@ -43,6 +43,8 @@ struct CaptureOrders {
 };
 void write_zaragoza_capture(const Capture& capture, const std::filesystem::path& path,
                             const CaptureOrders& orders = {});
+// The highest order rank-7 (single, exhaustive) Zaragoza data hold: six bounce slices.
+inline constexpr int kZaragozaRank7MaxOrder = 7;
 
 // Writes a Stanford-style .mat (rect_data, width, bin_resolution) for a confocal square grid on
 // the default wall whose times are wall-to-wall with t_start = 0 (used by tests; real ones come

@@ -5,6 +5,9 @@
 //   for (laser = 0; laser < out.slabs(); ++laser) out.write_laser_slab(laser, slab);
 //   out.commit();                                // atomic rename into place
 //
+// Several files that belong together (a capture and its per-order siblings) commit with
+// commit_together: all or none of them appear.
+//
 // A slab holds sensor_points() * bins floats, layout (sensor spot, t), time fastest: the
 // histograms of every pair that shares one laser spot. Exhaustive captures have laser_points()
 // slabs, written into H (T, Lx, Ly, Sx, Sy) as hyperslabs (H is chunked per laser spot, so a
@@ -20,6 +23,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <memory>
+#include <vector>
 
 #include "ellipsis/io/capture.h"
 
@@ -38,12 +42,22 @@ class CaptureStreamWriter {
   std::size_t slabs() const;
   // Writes laser spot `laser`'s histograms (sensor_points() * bins floats, (sensor, t)).
   void write_laser_slab(std::size_t laser, const float* slab);
+  // Closes the file, complete, without renaming it into place yet. Throws when a slab was not
+  // written. commit() does it first when it was not done.
+  void finish();
   // Closes the file and renames it into place. Throws when a slab was not written.
   void commit();
+  const std::filesystem::path& path() const;  // the target
 
  private:
   struct Impl;
   std::unique_ptr<Impl> m_impl;
 };
+
+// Commits several streams as one output (a capture and its per-order siblings,
+// docs/path_orders.md): every writer is finished before any file is renamed into place, and
+// when a rename fails the files already renamed are removed again, so a failure leaves none of
+// them (the writers not committed remove their temporaries when destroyed). Rethrows the error.
+void commit_together(const std::vector<CaptureStreamWriter*>& writers);
 
 }  // namespace ellipsis

@@ -30,6 +30,9 @@ std::string tal_scene_info_problem(const std::string& scene_info);
 std::vector<std::pair<int, double>> stored_order_energy(const std::string& scene_info);
 // The `order` of a per-order capture (OUT.order<n>.h5); nullopt when absent.
 std::optional<int> stored_order(const std::string& scene_info);
+// scene_info with `order: n` set (a per-order capture's); text that is not a YAML mapping becomes
+// a mapping holding only the order.
+std::string with_stored_order(const std::string& scene_info, int order);
 // scene_info made readable by tal, for writers of the tal layout: unchanged when
 // tal_scene_info_problem is empty; an older file's own `config` entry moves to `ellipsis_config`
 // (dropped if that key exists already); text that is not a YAML mapping is kept as the string

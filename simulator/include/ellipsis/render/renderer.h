@@ -14,6 +14,7 @@
 
 #include "ellipsis/scene/render_config.h"
 #include "ellipsis/io/capture.h"
+#include "ellipsis/io/capture_orders.h"  // order_capture_path
 #include "ellipsis/io/ground_truth.h"
 
 namespace ellipsis {
@@ -56,16 +57,16 @@ struct RenderResult {
 // laser: the slab's laser spot (0 for a confocal or single capture, whose one slab holds every
 // pair); slab: sensor_points() x bins floats in pair order.
 using SlabSink = std::function<void(std::size_t laser, const float* slab)>;
+// With a slab sink and more than one order rendered: each slab's part of path order `order`
+// (the same layout; the orders sum to the slab), handed over after the slab itself.
+using OrderSlabSink = std::function<void(std::size_t laser, int order, const float* slab)>;
 
 RenderResult render(const RenderConfig& config, const RenderOptions& options = {},
-                    const SlabSink& sink = {});
+                    const SlabSink& sink = {}, const OrderSlabSink& order_sink = {});
 
 // The capture of order `result.first_order + i` alone (result.order_H[i]): the same header and
 // key set as result.capture, scene_info with `order: n` added.
 Capture order_capture(const RenderResult& result, std::size_t i);
-
-// OUT.order<n>.h5 beside OUT.h5 (the extension of `capture` kept).
-std::filesystem::path order_capture_path(const std::filesystem::path& capture, int order);
 
 // Whether a config renders slab by slab (an exhaustive capture): what a caller that streams the
 // capture to disk checks.
