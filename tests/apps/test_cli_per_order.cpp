@@ -216,5 +216,27 @@ TEST(CliPerOrder, ExhaustiveRenderStreamsEveryOrderToItsOwnFile) {
   fs::remove_all(d);
 }
 
+// A failure at the end (order 4's file cannot be put in place: a non-empty directory holds its
+// name) leaves none of the files, not the sum nor order 3, which were already renamed.
+TEST(CliPerOrder, ExhaustiveFailureLeavesNoneOfTheFiles) {
+  const fs::path d = fresh_dir("exhaustive_fail");
+  std::ofstream(d / "corner.yaml")
+      << kCorner
+      << "capture: {mode: exhaustive, grid: [2, 2], extent: [0.3, 0.3], laser_grid: [2, 2],"
+         " laser_extent: [0.3, 0.3]}\n"
+      << "render: {method: pathtrace, samples: 100, max_bounces: 4}\n"
+      << "output: {path: corner.h5, per_order: true, previews: false}\n";
+  fs::create_directories(d / "corner.order4.h5" / "keep");
+  const auto r = run_ellipsis("render corner.yaml --quiet", d);
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("corner.order4.h5"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d / "corner.h5"));
+  EXPECT_FALSE(fs::exists(d / "corner.order3.h5"));
+  std::size_t entries = 0;  // corner.yaml and the directory: no temporary left
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++entries;
+  EXPECT_EQ(entries, 2u);
+  fs::remove_all(d);
+}
+
 }  // namespace
 }  // namespace ellipsis
