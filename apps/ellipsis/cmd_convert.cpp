@@ -35,8 +35,10 @@ int run_convert(ConvertArgs& a, const CLI::App& sub) {
   }
   if (!a.quiet && !r.order_files.empty()) {
     std::string files;
-    for (const auto& f : r.order_files) files += (files.empty() ? "" : ", ") + f.filename().string();
-    fmt::print(stderr, "ellipsis convert: orders {}-{} on the bounce axis (slice n-2 = order n) from {}\n",
+    for (const auto& f : r.order_files)
+      files += (files.empty() ? "" : ", ") + f.filename().string();
+    fmt::print(stderr,
+               "ellipsis convert: orders {}-{} on the bounce axis (slice n-2 = order n) from {}\n",
                r.first_order, r.first_order + int(r.order_files.size()) - 1, files);
   }
   for (const auto& p : r.written) fmt::print("{}\n", p.string());

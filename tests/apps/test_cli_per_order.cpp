@@ -23,7 +23,8 @@ namespace fs = std::filesystem;
 using test::run_ellipsis;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("ellipsis_per_order_" + name + std::to_string(getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("ellipsis_per_order_" + name + std::to_string(getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -64,7 +65,8 @@ std::vector<float> zaragoza_data(const fs::path& path, std::vector<hsize_t>& dim
 }
 
 // Bounce slice b of `data` (axis 2 of (colours, T, B, ...)), in stored order.
-std::vector<float> slice(const std::vector<float>& data, const std::vector<hsize_t>& dims, hsize_t b) {
+std::vector<float> slice(const std::vector<float>& data, const std::vector<hsize_t>& dims,
+                         hsize_t b) {
   std::size_t inner = 1;
   for (std::size_t i = 3; i < dims.size(); ++i) inner *= std::size_t(dims[i]);
   std::vector<float> out;
@@ -145,8 +147,10 @@ TEST(CliPerOrder, ConvertRefusesSiblingsThatDoNotBelong) {
       << "output: {path: corner.h5, per_order: true, previews: false}\n";
   ASSERT_EQ(run_ellipsis("render corner.yaml --quiet", d).status, 0);
   // The same scene with another seed (same header, other values) and with other bins.
-  ASSERT_EQ(run_ellipsis("render corner.yaml --quiet --set render.seed=9 -o seed9.h5", d).status, 0);
-  ASSERT_EQ(run_ellipsis("render corner.yaml --quiet --set time.bins=13 -o bins13.h5", d).status, 0);
+  ASSERT_EQ(run_ellipsis("render corner.yaml --quiet --set render.seed=9 -o seed9.h5", d).status,
+            0);
+  ASSERT_EQ(run_ellipsis("render corner.yaml --quiet --set time.bins=13 -o bins13.h5", d).status,
+            0);
   const fs::path o4 = d / "corner.order4.h5";
   auto refused = [&](const std::string& what, const std::string& names) {
     const auto r = run_ellipsis("convert corner.h5 corner.hdf5", d);

@@ -49,8 +49,8 @@ TEST_F(CaptureOrdersTest, NamesAndFindsSiblings) {
   Capture c = test::make_capture(3, 2, 6);
   const auto path = dir() / "cap.h5";
   write_tal_capture(c, path);
-  test::write_text(dir() / "cap.orderx.h5", "not a sibling");     // ignored: no order number
-  test::write_text(dir() / "other.order3.h5", "not a sibling");   // another capture's
+  test::write_text(dir() / "cap.orderx.h5", "not a sibling");    // ignored: no order number
+  test::write_text(dir() / "other.order3.h5", "not a sibling");  // another capture's
   EXPECT_TRUE(read_sibling_orders(read_capture(path), path).orders.empty());
 
   const std::vector<Capture> o = write_orders(c, path, 3, 3);

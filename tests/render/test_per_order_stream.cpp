@@ -51,7 +51,8 @@ TEST(PerOrderStream, ExhaustiveOrderSlabsEqualTheInMemoryRender) {
         ASSERT_FALSE(sum_before_order.empty());
         EXPECT_EQ(sum_before_order.back(), laser);
         ++calls[{laser, order}];
-        std::copy(s, s + slab, orders[std::size_t(order - 3)].begin() + std::ptrdiff_t(laser * slab));
+        std::copy(s, s + slab,
+                  orders[std::size_t(order - 3)].begin() + std::ptrdiff_t(laser * slab));
       });
   EXPECT_TRUE(streamed.capture.H.empty());
   EXPECT_TRUE(streamed.order_H.empty());

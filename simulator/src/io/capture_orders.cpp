@@ -49,8 +49,9 @@ std::string header_difference(const Capture& c, const Capture& s) {
                        s.laser_nx, s.laser_ny, c.nx, c.ny, c.laser_nx, c.laser_ny);
   if (s.bins != c.bins || s.delta_t != c.delta_t || s.t_start != c.t_start ||
       s.t_accounts_first_and_last_bounces != c.t_accounts_first_and_last_bounces)
-    return fmt::format("time axis {} bins of {} m from {} m, the capture's {} bins of {} m from {} m",
-                       s.bins, s.delta_t, s.t_start, c.bins, c.delta_t, c.t_start);
+    return fmt::format(
+        "time axis {} bins of {} m from {} m, the capture's {} bins of {} m from {} m", s.bins,
+        s.delta_t, s.t_start, c.bins, c.delta_t, c.t_start);
   if (s.grid_xyz != c.grid_xyz || s.grid_normals != c.grid_normals ||
       s.laser_grid_xyz != c.laser_grid_xyz || s.laser_grid_normals != c.laser_grid_normals)
     return "other grid positions or normals than the capture's";
@@ -87,8 +88,8 @@ void check_sum(const Capture& c, const fs::path& path, const SiblingOrders& s) {
 
 fs::path order_capture_path(const fs::path& capture, int order) {
   fs::path p = capture;
-  p.replace_filename(fmt::format("{}.order{}{}", capture.stem().string(), order,
-                                 capture.extension().string()));
+  p.replace_filename(
+      fmt::format("{}.order{}{}", capture.stem().string(), order, capture.extension().string()));
   return p;
 }
 
@@ -109,17 +110,18 @@ SiblingOrders read_sibling_orders(const Capture& capture, const fs::path& path) 
   for (const auto& [n, file] : found) {
     const int expected = s.orders.first + int(s.files.size());
     if (n != expected)
-      throw InputError(SourceLocation{order_capture_path(path, expected).string()},
-                       fmt::format("missing: the per-order files of {} run from order {} to {} "
-                                   "with order {} absent",
-                                   path.filename().string(), s.orders.first, found.rbegin()->first,
-                                   expected));
+      throw InputError(
+          SourceLocation{order_capture_path(path, expected).string()},
+          fmt::format("missing: the per-order files of {} run from order {} to {} "
+                      "with order {} absent",
+                      path.filename().string(), s.orders.first, found.rbegin()->first, expected));
     Capture o = read_capture(file);
     const SourceLocation where{file.string()};
     if (const std::string d = header_difference(capture, o); !d.empty())
       throw InputError(where, fmt::format("not a per-order part of {}: {}", path.string(), d));
     if (const auto stored = stored_order(o.scene_info); stored && *stored != n)
-      throw InputError(where, fmt::format("its scene_info says order {}, its name order {}", *stored, n));
+      throw InputError(where,
+                       fmt::format("its scene_info says order {}, its name order {}", *stored, n));
     s.orders.H.push_back(std::move(o.H));
     s.files.push_back(file);
   }

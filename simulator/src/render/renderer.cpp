@@ -152,8 +152,9 @@ RenderResult render(const RenderConfig& config, const RenderOptions& options,
   if (!sink && orders > 1) result.order_H.assign(std::size_t(orders), std::vector<float>(npairs * bins));
   TransientFilm film(slab_pairs, geometry.bins, orders);
   std::vector<float> slab(sink ? slab_pairs * bins : 0);
-  std::vector<std::vector<float>> order_slabs(sink && order_sink && orders > 1 ? std::size_t(orders) : 0,
-                                              std::vector<float>(slab_pairs * bins));
+  std::vector<std::vector<float>> order_slabs(
+      sink && order_sink && orders > 1 ? std::size_t(orders) : 0,
+      std::vector<float>(slab_pairs * bins));
 
   // Progressive passes per slab: each pass adds `samples` samples to every pair of the slab,
   // with random streams per (pass, pair), so the result depends on the seed and the number of

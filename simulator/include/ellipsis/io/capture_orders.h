@@ -15,7 +15,7 @@ namespace ellipsis {
 std::filesystem::path order_capture_path(const std::filesystem::path& capture, int order);
 
 struct SiblingOrders {
-  CaptureOrders orders;                     // empty when the capture has no siblings
+  CaptureOrders orders;                      // empty when the capture has no siblings
   std::vector<std::filesystem::path> files;  // orders.first + i read from files[i]
 };
 
