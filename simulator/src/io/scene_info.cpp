@@ -82,13 +82,10 @@ std::optional<int> stored_order(const std::string& scene_info) {
   }
 }
 
-std::string scene_info_with_order(const std::string& scene_info, int order) {
-  YAML::Node info = YAML::Load(scene_info);
-  info["order"] = order;
-  YAML::Emitter e;
-  e.SetDoublePrecision(10);
-  e << info;
-  return e.c_str();
+std::string with_stored_order(const std::string& scene_info, int order) {
+  YAML::Node root = load_mapping(scene_info).value_or(YAML::Node(YAML::NodeType::Map));
+  root["order"] = order;
+  return emit(root);
 }
 
 std::optional<StoredSensor> stored_sensor(const std::string& scene_info) {

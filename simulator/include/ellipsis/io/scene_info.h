@@ -30,8 +30,9 @@ std::string tal_scene_info_problem(const std::string& scene_info);
 std::vector<std::pair<int, double>> stored_order_energy(const std::string& scene_info);
 // The `order` of a per-order capture (OUT.order<n>.h5); nullopt when absent.
 std::optional<int> stored_order(const std::string& scene_info);
-// The same scene_info with `order: <order>` added (the scene_info of OUT.order<n>.h5).
-std::string scene_info_with_order(const std::string& scene_info, int order);
+// scene_info with `order: n` set (a per-order capture's); text that is not a YAML mapping becomes
+// a mapping holding only the order.
+std::string with_stored_order(const std::string& scene_info, int order);
 
 // The SPAD parameters a scene_info records (its `sensor` entry with model spad): whether it
 // detected per pulse (dead_time > 0) and its pulses (`derived.pulses`, 0 when absent); nullopt
