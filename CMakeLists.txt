@@ -19,8 +19,9 @@ option(ELLIPSIS_SANITIZE "Compile with -fsanitize=address,undefined" OFF)
 option(ELLIPSIS_FUZZ "Build the libFuzzer targets (clang++; implies ELLIPSIS_SANITIZE)" OFF)
 if(ELLIPSIS_FUZZ OR ELLIPSIS_SANITIZE)
   # -fno-sanitize-recover: a UBSan finding aborts like an ASan one, so tests and fuzzers fail.
+  # -g1: line tables are all the sanitizers' stack traces need, and build much faster than -g.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
-                      -fno-omit-frame-pointer -g)
+                      -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(ELLIPSIS_FUZZ)

@@ -16,6 +16,7 @@ endfunction()
 ellipsis_fuzz_target(fuzz_config ellipsis_scene)
 ellipsis_fuzz_target(fuzz_mesh ellipsis_scene)
 ellipsis_fuzz_target(fuzz_capture ellipsis_io ellipsis_fuzz_support)
+ellipsis_fuzz_target(fuzz_exr ellipsis_io OpenEXR::OpenEXR)
 
 add_executable(make_seeds make_seeds.cpp)
 target_link_libraries(make_seeds PRIVATE ellipsis_io ellipsis_fuzz_support)

@@ -1,5 +1,5 @@
 // Writes the fuzz targets' seed corpora (small inputs taken from what the tests use) under
-// DIR/config, DIR/mesh and DIR/capture:  make_seeds DIR
+// DIR/config, DIR/mesh, DIR/capture and DIR/exr:  make_seeds DIR
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -8,6 +8,7 @@
 
 #include "capture_builder.h"
 #include "ellipsis/io/capture_file.h"
+#include "ellipsis/io/exr_file.h"
 #include "ellipsis/io/ground_truth.h"
 
 namespace fs = std::filesystem;
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
   const fs::path src = ELLIPSIS_SOURCE_DIR;
 
   // Config: the shipped configs and bench scenes, and override lines.
-  for (const fs::path sub : {src / "configs", src / "bench", src / "datasets_gen"})
+  for (const fs::path& sub : {src / "configs", src / "bench", src / "datasets_gen"})
     for (const auto& e : fs::directory_iterator(sub))
       if (e.path().extension() == ".yaml" && fs::file_size(e.path()) < 8192) {
         std::ifstream in(e.path());
@@ -86,6 +87,18 @@ int main(int argc, char** argv) {
   std::vector<double> rect(4 * 4 * 8);
   for (std::size_t i = 0; i < rect.size(); ++i) rect[i] = double(i % 5);
   put(dir / "capture" / "stanford", fuzz::describe_stanford(4, 8, rect, 0.5, 16e-12));
+
+  // EXR streak sets: our writer's frame_0.exr as raw bytes (byte 0 even), and descriptions for
+  // the structure-aware mode (byte 0 odd; layout in fuzz/fuzz_exr.cpp): 2 rows of 4 x 8, channel
+  // Y, then R/G/B; all number attributes; confocal, then single; options given (bit 1).
+  write_exr_streaks(c, tmp / "streaks");
+  {
+    std::ifstream in(tmp / "streaks" / "frame_0.exr", std::ios::binary);
+    put(dir / "exr" / "ours_frame0", std::string("\0", 1) +
+                                         std::string(std::istreambuf_iterator<char>(in), {}));
+  }
+  put(dir / "exr" / "described_y", std::vector<std::uint8_t>{1, 1, 3, 7, 0x01, 0xff, 0, 0});
+  put(dir / "exr" / "described_rgb", std::vector<std::uint8_t>{3, 1, 3, 7, 0x0e, 0x0f, 1, 0});
   fs::remove_all(tmp);
   return 0;
 }

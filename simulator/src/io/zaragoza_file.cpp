@@ -117,8 +117,10 @@ Capture read_zaragoza_non_confocal(const h5::Reader& r, const h5::Shape& d) {
   const bool hint = g.dims.size() == 3 && d.dims[3] == g.dims[1] && d.dims[4] == g.dims[2];
   const auto [sensor, grid_matlab] = zaragoza_grid_shape(r, "cameraGridPositions", hint);
   const auto [laser, laser_matlab] = zaragoza_grid_shape(r, "laserGridPositions", grid_matlab);
-  const auto [nx, ny] = sensor;
-  const auto [lnx, lny] = laser;
+  // Plain ints, not structured bindings: clang 14 (the sanitized build, .ci/fuzz) cannot capture
+  // bindings in the lambdas below.
+  const int nx = sensor.first, ny = sensor.second;
+  const int lnx = laser.first, lny = laser.second;
   const bool m_fits = int(d.dims[3]) == ny && int(d.dims[4]) == nx && int(d.dims[5]) == lny &&
                       int(d.dims[6]) == lnx;
   const bool c_fits = int(d.dims[0]) == lny && int(d.dims[1]) == lnx && int(d.dims[2]) == ny &&
