@@ -35,7 +35,7 @@ struct Cursor {
   }
   void bytes(void* out, std::size_t count) {
     const std::size_t k = std::min(count, n);
-    std::memcpy(out, p, k);
+    if (k > 0) std::memcpy(out, p, k);  // memcpy's pointers must be valid even for 0 bytes
     std::memset(static_cast<char*>(out) + k, 0, count - k);
     p += k;
     n -= k;

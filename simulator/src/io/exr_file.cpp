@@ -16,10 +16,14 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstring>
 #include <exception>
+#include <fstream>
+#include <iterator>
 
 #include "capture_formats.h"
 #include "ellipsis/core/error.h"
+#include "ellipsis/core/memory_budget.h"
 #include "ellipsis/io/atomic_file.h"
 
 namespace ellipsis {
@@ -66,10 +70,122 @@ void write_exr(const ExrImage& image, const std::filesystem::path& path) {
   file.commit();
 }
 
+namespace {
+
+// The EXR file layout (openexr.com, "OpenEXR File Layout"): magic, version word, then header
+// attributes (name\0 type\0 int32 size, value) up to an empty name; multi-part files hold several
+// headers and an empty one. OpenEXR's C++ reader trusts the sizes a header claims (it allocates
+// an attribute's claimed size, and one line-offset entry per chunk of the data window) before
+// it looks at the rest of the file, so a few-byte file could make it allocate gigabytes. The
+// first header is checked here, against the file size and the memory budget, before OpenEXR
+// opens the file.
+constexpr std::uint32_t kExrMagic = 20000630;
+constexpr std::uint32_t kExrTiledFlag = 0x200, kExrMultipartFlag = 0x1000;
+constexpr std::size_t kExrOffsetBytes = 8;  // one uint64 per chunk in the offset table
+constexpr std::uint64_t kExrHeaderScanMax = 16u << 20;  // bytes of a file read for the check
+
+// Scan lines per chunk of a scan-line file by compression code (ImfCompression.h order).
+int exr_lines_per_chunk(int compression) {
+  constexpr int kLines[] = {1, 1, 1, 16, 32, 16, 32, 32, 32, 256};
+  return compression >= 0 && compression < int(std::size(kLines)) ? kLines[compression] : 1;
+}
+
+struct ExrHeaderScan {
+  std::string bytes;
+  std::size_t pos = 0;
+  bool read_string(std::string& out) {
+    const std::size_t end = bytes.find('\0', pos);
+    if (end == std::string::npos) return false;
+    out = bytes.substr(pos, end - pos);
+    pos = end + 1;
+    return true;
+  }
+  template <class T>
+  T value_at(std::size_t at) const {
+    T v{};
+    if (at + sizeof(T) <= bytes.size()) std::memcpy(&v, bytes.data() + at, sizeof(T));
+    return v;
+  }
+};
+
+void check_exr_header(const std::filesystem::path& path) {
+  const SourceLocation where{path.string()};
+  const std::uint64_t size = std::filesystem::file_size(path);
+  ExrHeaderScan h;
+  h.bytes.resize(std::size_t(std::min<std::uint64_t>(size, kExrHeaderScanMax)));
+  std::ifstream(path, std::ios::binary).read(h.bytes.data(), std::streamsize(h.bytes.size()));
+  // A header longer than what was read: OpenEXR reads it (its sizes were real enough so far).
+  const bool whole = h.bytes.size() == size;
+  if (size < 8 || h.value_at<std::uint32_t>(0) != kExrMagic)
+    throw InputError(where, "not a readable OpenEXR file: no EXR magic number");
+  const std::uint32_t flags = h.value_at<std::uint32_t>(4) & ~0xffu;
+  h.pos = 8;
+  std::int32_t window[4] = {0, 0, -1, -1};
+  std::uint32_t tile[2] = {0, 0};
+  int compression = 0;
+  std::size_t channels = 0;
+  std::string name, type;
+  while (true) {
+    if (!h.read_string(name)) {
+      if (!whole) return;
+      throw InputError(where, "EXR header is truncated");
+    }
+    if (name.empty()) break;
+    if (!h.read_string(type) || h.pos + 4 > h.bytes.size()) {
+      if (!whole) return;
+      throw InputError(where, fmt::format("EXR header attribute '{}' is truncated", name));
+    }
+    const std::int32_t claimed = h.value_at<std::int32_t>(h.pos);
+    h.pos += 4;
+    if (claimed < 0 || std::size_t(claimed) > size - h.pos)
+      throw InputError(where, fmt::format("EXR header attribute '{}' claims {} bytes; the file "
+                                          "has {} after it",
+                                          name, claimed, size - h.pos));
+    if (name == "dataWindow" && type == "box2i" && claimed == 16)
+      for (int k = 0; k < 4; ++k) window[k] = h.value_at<std::int32_t>(h.pos + 4 * k);
+    else if (name == "compression" && claimed == 1)
+      compression = h.value_at<std::uint8_t>(h.pos);
+    else if (name == "tiles" && claimed >= 8)
+      tile[0] = h.value_at<std::uint32_t>(h.pos), tile[1] = h.value_at<std::uint32_t>(h.pos + 4);
+    else if (name == "channels")  // per channel: name\0 and 16 bytes; then \0
+      for (std::size_t at = h.pos, end = std::min(h.pos + claimed, h.bytes.size());
+           at < end && h.bytes[at] != '\0'; ++channels) {
+        const std::size_t zero = h.bytes.find('\0', at);
+        if (zero == std::string::npos || zero >= end) break;
+        at = zero + 1 + 16;
+      }
+    h.pos += std::size_t(claimed);
+  }
+  const std::int64_t width = std::int64_t(window[2]) - window[0] + 1;
+  const std::int64_t height = std::int64_t(window[3]) - window[1] + 1;
+  if (width <= 0 || height <= 0 || (flags & kExrMultipartFlag)) return;  // OpenEXR's to refuse
+  // Every chunk has an entry in the offset table after the header.
+  const std::uint64_t chunks =
+      (flags & kExrTiledFlag) && tile[0] > 0 && tile[1] > 0
+          ? std::uint64_t((width + tile[0] - 1) / tile[0]) * ((height + tile[1] - 1) / tile[1])
+          : std::uint64_t(height + exr_lines_per_chunk(compression) - 1) /
+                exr_lines_per_chunk(compression);
+  if (chunks > (size - h.pos) / kExrOffsetBytes)
+    throw InputError(where, fmt::format("EXR data window {} x {} needs {} chunk offsets; the file "
+                                        "has {} bytes after its header",
+                                        width, height, chunks, size - h.pos));
+  MemoryEstimate estimate;
+  estimate.add(fmt::format("EXR image {} x {} x {} channels float32", width, height, channels),
+               buffer_bytes({std::uint64_t(width), std::uint64_t(height), channels},
+                            sizeof(float)));
+  require_memory(estimate, "reading this EXR image",
+                 "the file's header claims more than this machine can hold (set "
+                 "ELLIPSIS_MEMORY_BUDGET to allow it)",
+                 where);
+}
+
+}  // namespace
+
 ExrImage read_exr(const std::filesystem::path& path) {
   const SourceLocation where{path.string()};
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(where, "no such file");
+  check_exr_header(path);
   ExrImage image;
   try {
     Imf::InputFile in(path.c_str());

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
+#include <vector>
 
 namespace ellipsis {
 
@@ -73,6 +75,66 @@ void check_obj_records(const std::filesystem::path& path, const SourceLocation& 
   }
 }
 
+// PLY (paulbourke.net/dataformats/ply, the format Assimp reads): a text header "ply", a format
+// line, element/property lines, "end_header", then the body. Assimp trusts the header's element
+// counts (it sizes its arrays by them) and, without an end_header line, scans on through the
+// body: a few-byte file could claim 10^9 vertices and take minutes and gigabytes. So the header
+// is checked first: it must end, and the body must be large enough for what it claims (at least
+// one byte per property of every record, binary or ASCII).
+constexpr std::size_t kPlyHeaderMax = 64 * 1024;  // a header longer than this is not a mesh
+
+void check_ply_header(const std::filesystem::path& path, const SourceLocation& by) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::size_t header_bytes = 0;
+  int line_no = 0;
+  bool ended = false;
+  struct Element {
+    std::string name;
+    unsigned long long count = 0;
+    unsigned properties = 0;
+  };
+  std::vector<Element> elements;
+  auto fail = [&](const std::string& what) {
+    throw InputError({path.string(), line_no, 0},
+                     fmt::format("cannot read mesh: {} (mesh requested at {})", what, by.str()));
+  };
+  while (!ended && std::getline(in, line)) {
+    ++line_no;
+    header_bytes += line.size() + 1;
+    if (header_bytes > kPlyHeaderMax)
+      fail(fmt::format("PLY header has no end_header line in its first {} bytes", kPlyHeaderMax));
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string word;
+    words >> word;
+    if (line_no == 1) {
+      if (word != "ply") fail("not a PLY file (first line is not 'ply')");
+    } else if (word == "element") {
+      Element e;
+      if (!(words >> e.name >> e.count)) fail("malformed PLY element line '" + line + "'");
+      elements.push_back(e);
+    } else if (word == "property") {
+      if (elements.empty()) fail("PLY property before any element");
+      ++elements.back().properties;
+    } else if (word == "end_header") {
+      ended = true;
+    }
+  }
+  if (!ended) fail("PLY header has no end_header line");
+  const auto size = std::filesystem::file_size(path);
+  const unsigned long long body = size > header_bytes ? size - header_bytes : 0;
+  unsigned long long needed = 0;
+  for (const Element& e : elements) {
+    const unsigned long long per_record = std::max(1u, e.properties);
+    if (e.count > body / per_record || needed > body - e.count * per_record)
+      fail(fmt::format("PLY header claims {} {} records, more than the {} bytes after the header "
+                       "can hold",
+                       e.count, e.name, body));
+    needed += e.count * per_record;
+  }
+}
+
 }  // namespace
 
 TriangleMesh load_mesh(const std::filesystem::path& path, const SourceLocation& requested_by) {
@@ -83,6 +145,7 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const SourceLocation& 
   if (ext != ".obj" && ext != ".ply")
     mesh_error(path, requested_by, "unsupported mesh format (use .obj or .ply)");
   if (ext == ".obj") check_obj_records(path, requested_by);
+  if (ext == ".ply") check_ply_header(path, requested_by);
 
   Assimp::Importer importer;
   // Triangulate polygons; keep vertices as they are (no welding, no degenerate removal: we count
