@@ -34,6 +34,7 @@ struct Cursor {
     return *p++;
   }
   void bytes(void* out, std::size_t count) {
+    if (count == 0) return;  // `out` may be null then (an empty vector's data())
     const std::size_t k = std::min(count, n);
     if (k > 0) std::memcpy(out, p, k);  // memcpy's pointers must be valid even for 0 bytes
     std::memset(static_cast<char*>(out) + k, 0, count - k);

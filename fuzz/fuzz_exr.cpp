@@ -16,6 +16,8 @@
 #include <ImfOutputFile.h>
 #include <ImfStringAttribute.h>
 
+#include <cfloat>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -58,6 +60,13 @@ double number_value(Bytes& in) {
   return v;
 }
 
+// Conversions without undefined behaviour (a double beyond float's or int's range).
+float to_float(double v) {
+  if (std::isfinite(v) && std::fabs(v) > FLT_MAX) return v > 0 ? INFINITY : -INFINITY;
+  return float(v);
+}
+int to_int(double v) { return std::isfinite(v) && std::fabs(v) < 1e6 ? int(v * 100) % 1000 : 7; }
+
 void write_frame(Bytes& in, const fs::path& file, int width, int height, std::uint8_t channels,
                  std::uint8_t attributes, const std::string& mode) {
   const Imath::Box2i display({0, 0}, {width - 1, height - 1});
@@ -70,8 +79,8 @@ void write_frame(Bytes& in, const fs::path& file, int width, int height, std::ui
     const double v = number_value(in);
     switch (in.next() % 3) {
       case 0: header.insert(kNumbers[a], Imf::DoubleAttribute(v)); break;
-      case 1: header.insert(kNumbers[a], Imf::FloatAttribute(float(v))); break;
-      default: header.insert(kNumbers[a], Imf::IntAttribute(int(v * 100) % 1000)); break;
+      case 1: header.insert(kNumbers[a], Imf::FloatAttribute(to_float(v))); break;
+      default: header.insert(kNumbers[a], Imf::IntAttribute(to_int(v))); break;
     }
   }
   if (!mode.empty()) header.insert("ellipsis_mode", Imf::StringAttribute(mode));

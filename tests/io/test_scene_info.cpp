@@ -40,5 +40,16 @@ TEST(SceneInfo, NonMappingsAndBrokenYaml) {
   EXPECT_FALSE(stored_render_config("just text").has_value());
 }
 
+TEST(SceneInfo, KeysThatAreNotNamesAreWrappedNotThrown) {
+  // Found by fuzzing (docs/reliability.md): a map as a key made yaml-cpp's conversion throw out
+  // of the tal writer. Python's yaml.safe_load refuses such a key (unhashable), so it is a tal
+  // problem, and the text is kept whole under original_scene_info.
+  const std::string info = "config: {time: 1}\n? [a, b]\n: 1\n";
+  EXPECT_NE(tal_scene_info_problem(info).find("not a name"), std::string::npos);
+  const std::string fixed = tal_readable_scene_info(info);
+  EXPECT_EQ(tal_scene_info_problem(fixed), "") << fixed;
+  EXPECT_NE(fixed.find("original_scene_info"), std::string::npos) << fixed;
+}
+
 }  // namespace
 }  // namespace ellipsis

@@ -166,7 +166,14 @@ void ConfigNode::expect_keys(std::initializer_list<std::string_view> valid) cons
   if (!defined()) return;
   if (!m_node.IsMap()) fail("expected a map with keys " + join_keys(valid));
   for (auto it = m_node.begin(); it != m_node.end(); ++it) {
-    const std::string key = it->first.as<std::string>();
+    // YAML allows any node as a key ("? [a, b]: 1"); ours are names.
+    if (!it->first.IsScalar())
+      throw ConfigError(m_doc->locate(it->first).line > 0 ? m_doc->locate(it->first) : m_location,
+                        fmt::format("a key {} must be a name, not a YAML {}",
+                                    m_path.empty() ? "at the top level" : "in '" + m_path + "'",
+                                    it->first.IsMap() ? "map" : it->first.IsSequence() ? "sequence"
+                                                                                       : "null"));
+    const std::string key = it->first.Scalar();
     bool ok = false;
     for (std::string_view v : valid) ok = ok || key == v;
     if (!ok) {

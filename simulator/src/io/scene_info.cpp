@@ -47,6 +47,10 @@ std::string tal_scene_info_problem(const std::string& scene_info) {
   }
   if (root.IsNull()) return "";
   if (!root.IsMap()) return "scene_info is not a YAML mapping";
+  // Python's yaml.safe_load refuses a map or sequence as a key (unhashable).
+  for (const auto& entry : root)
+    if (!entry.first.IsScalar())
+      return "scene_info has a key that is not a name (a YAML map or sequence)";
   const YAML::Node config = root["config"];
   if (!config) return "";
   if (!config.IsMap() || !config["mitsuba_variant"])
@@ -84,10 +88,15 @@ std::optional<int> stored_order(const std::string& scene_info) {
 
 std::string tal_readable_scene_info(const std::string& scene_info) {
   if (tal_scene_info_problem(scene_info).empty()) return scene_info;
-  if (std::optional<YAML::Node> root = load_mapping(scene_info)) {
+  std::optional<YAML::Node> root = load_mapping(scene_info);
+  // A key that is not a name ("? [a]: 1", from a foreign file) cannot be moved: wrapped whole.
+  bool named_keys = root.has_value();
+  if (root)
+    for (const auto& entry : *root) named_keys = named_keys && entry.first.IsScalar();
+  if (named_keys) {
     YAML::Node fixed(YAML::NodeType::Map);
     for (const auto& entry : *root) {
-      const std::string key = entry.first.as<std::string>();
+      const std::string key = entry.first.Scalar();
       if (key != "config") fixed[key] = entry.second;
     }
     if (!fixed[kSceneInfoConfigKey]) fixed[kSceneInfoConfigKey] = (*root)["config"];
