@@ -83,6 +83,13 @@ TEST_F(ExrFuzzRegression, DataWindowBeyondTheMemoryBudgetIsRefused) {
   unsetenv("ELLIPSIS_MEMORY_BUDGET");
 }
 
+TEST_F(ExrFuzzRegression, FixedSizeAttributeWithAnotherSizeIsRefused) {
+  // The fuzzer's reproducer: ellipsis_sensor_z, a double, claims 30 bytes. OpenEXR reads 8, and
+  // its parse of the rest of the header then meets an attribute of garbage size.
+  expect_quick_refusal(kData / "exr_double_attribute_of_30_bytes.exr",
+                       "'ellipsis_sensor_z' of type double claims 30 bytes; that type has 8");
+}
+
 TEST_F(ExrFuzzRegression, UnmodifiedFileStillReads) {
   const ExrImage img = read_exr(exr_with_window(dir(), "same.exr", 3, 1));
   EXPECT_EQ(img.width, 4);

@@ -1,6 +1,7 @@
 // Regressions found by fuzz/fuzz_mesh (docs/reliability.md "Fuzzing"): PLY headers that made
 // Assimp run for minutes and allocate gigabytes are refused up front by the loader's header check
-// (simulator/src/scene/mesh_loader.cpp, check_ply_header), quickly and with the file named.
+// (simulator/src/scene/mesh_loader.cpp, check_ply_header), quickly and with the file named;
+// so are malformed property lines, on which Assimp leaks.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -60,6 +61,15 @@ TEST(MeshFuzzRegression, PlyClaimingMoreRecordsThanTheFileHoldsIsRefused) {
   std::string faces = kHeader + "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
   faces.replace(faces.find("face 1"), 6, "face 99");
   expect_quick_refusal(scratch("faces.ply", faces), "claims 99 face records");
+}
+
+TEST(MeshFuzzRegression, PlyWithMalformedPropertyIsRefused) {
+  // The fuzzer's reproducer: "property list utex_indices" (no count and item types), on which
+  // Assimp leaks its half-built mesh (LeakSanitizer).
+  expect_quick_refusal(kData / "mesh_malformed_list_property.ply", "malformed PLY property line");
+  std::string bad_type = kHeader + "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  bad_type.replace(bad_type.find("float y"), 7, "quux y");
+  expect_quick_refusal(scratch("type.ply", bad_type), "malformed PLY property line");
 }
 
 TEST(MeshFuzzRegression, WellFormedPlyStillLoads) {

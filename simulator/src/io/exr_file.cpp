@@ -20,6 +20,8 @@
 #include <exception>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <optional>
 
 #include "capture_formats.h"
 #include "ellipsis/core/error.h"
@@ -84,6 +86,22 @@ constexpr std::uint32_t kExrTiledFlag = 0x200, kExrMultipartFlag = 0x1000;
 constexpr std::size_t kExrOffsetBytes = 8;  // one uint64 per chunk in the offset table
 constexpr std::uint64_t kExrHeaderScanMax = 16u << 20;  // bytes of a file read for the check
 
+// Sizes of OpenEXR's fixed-size attribute types: OpenEXR reads that many bytes whatever size the
+// header claims, so a different claim desynchronises its parse of the rest of the header (into
+// attributes of garbage size: found by fuzzing).
+std::optional<std::size_t> exr_fixed_size(const std::string& type) {
+  static const std::map<std::string, std::size_t> kSizes = {
+      {"box2i", 16},       {"box2f", 16},     {"compression", 1}, {"double", 8},
+      {"envmap", 1},       {"float", 4},      {"int", 4},         {"lineOrder", 1},
+      {"m33f", 36},        {"m33d", 72},      {"m44f", 64},       {"m44d", 128},
+      {"rational", 8},     {"tiledesc", 9},   {"timecode", 8},    {"v2i", 8},
+      {"v2f", 8},          {"v2d", 16},       {"v3i", 12},        {"v3f", 12},
+      {"v3d", 24},         {"keycode", 28},   {"chromaticities", 32},
+      {"deepImageState", 1}};
+  const auto it = kSizes.find(type);
+  return it == kSizes.end() ? std::nullopt : std::optional<std::size_t>(it->second);
+}
+
 // Scan lines per chunk of a scan-line file by compression code (ImfCompression.h order).
 int exr_lines_per_chunk(int compression) {
   constexpr int kLines[] = {1, 1, 1, 16, 32, 16, 32, 32, 32, 256};
@@ -107,6 +125,25 @@ struct ExrHeaderScan {
     return v;
   }
 };
+
+// The channels of a chlist attribute (per channel: name\0 and 16 bytes; then \0), which must
+// end exactly where its size says: OpenEXR reads it to its terminator, not to its size.
+std::size_t exr_channel_count(const ExrHeaderScan& h, std::size_t claimed, const std::string& name,
+                              const SourceLocation& where) {
+  constexpr std::size_t kChannelFields = 16;  // pixel type, pLinear + reserved, x/y sampling
+  const std::size_t end = h.pos + claimed;
+  std::size_t at = h.pos, channels = 0;
+  for (; at < end && at < h.bytes.size() && h.bytes[at] != '\0'; ++channels) {
+    const std::size_t zero = h.bytes.find('\0', at);
+    if (zero == std::string::npos || zero >= end) break;
+    at = zero + 1 + kChannelFields;
+  }
+  if (at + 1 != end || at >= h.bytes.size() || h.bytes[at] != '\0')
+    throw InputError(where, fmt::format("EXR channel list '{}' does not end where its size ({} "
+                                        "bytes) says",
+                                        name, claimed));
+  return channels;
+}
 
 void check_exr_header(const std::filesystem::path& path) {
   const SourceLocation where{path.string()};
@@ -141,19 +178,26 @@ void check_exr_header(const std::filesystem::path& path) {
       throw InputError(where, fmt::format("EXR header attribute '{}' claims {} bytes; the file "
                                           "has {} after it",
                                           name, claimed, size - h.pos));
-    if (name == "dataWindow" && type == "box2i" && claimed == 16)
+    if (const auto fixed = exr_fixed_size(type); fixed && std::size_t(claimed) != *fixed)
+      throw InputError(where, fmt::format("EXR header attribute '{}' of type {} claims {} bytes; "
+                                          "that type has {}",
+                                          name, type, claimed, *fixed));
+    // A preview image: width and height (uint32 each), then 4 bytes per pixel, read as claimed.
+    if (type == "preview" &&
+        (claimed < 8 || std::uint64_t(h.value_at<std::uint32_t>(h.pos)) *
+                                h.value_at<std::uint32_t>(h.pos + 4) * 4 !=
+                            std::uint64_t(claimed) - 8))
+      throw InputError(where, fmt::format("EXR preview attribute '{}' does not hold the {} bytes "
+                                          "its size claims",
+                                          name, claimed));
+    if (name == "dataWindow" && type == "box2i")
       for (int k = 0; k < 4; ++k) window[k] = h.value_at<std::int32_t>(h.pos + 4 * k);
-    else if (name == "compression" && claimed == 1)
+    else if (name == "compression")
       compression = h.value_at<std::uint8_t>(h.pos);
-    else if (name == "tiles" && claimed >= 8)
+    else if (name == "tiles" && type == "tiledesc")
       tile[0] = h.value_at<std::uint32_t>(h.pos), tile[1] = h.value_at<std::uint32_t>(h.pos + 4);
-    else if (name == "channels")  // per channel: name\0 and 16 bytes; then \0
-      for (std::size_t at = h.pos, end = std::min(h.pos + claimed, h.bytes.size());
-           at < end && h.bytes[at] != '\0'; ++channels) {
-        const std::size_t zero = h.bytes.find('\0', at);
-        if (zero == std::string::npos || zero >= end) break;
-        at = zero + 1 + 16;
-      }
+    else if (type == "chlist")
+      channels = exr_channel_count(h, claimed, name, where);
     h.pos += std::size_t(claimed);
   }
   const std::int64_t width = std::int64_t(window[2]) - window[0] + 1;

@@ -71,11 +71,21 @@ void write_tal_capture(const Capture& capture, const std::filesystem::path& path
 
 namespace detail {
 
+constexpr double kMaxEnumCode = 1 << 20;  // beyond any format code tal defines
+
 Capture read_tal_capture(const std::filesystem::path& path) {
   h5::Reader r(path);
   if (!r.has("H")) r.fail("H", "missing (not a tal capture file)");
 
-  const int h_format = int(r.scalar("H_format"));
+  // Enum codes are stored as numbers; one that is not a small integer (NaN, 2.3e18, 1.5: found by
+  // fuzzing, docs/reliability.md) is reported as stored, not cast to int (undefined behaviour).
+  auto enum_code = [&](const std::string& key) {
+    const double v = r.scalar(key);
+    if (!(std::fabs(v) <= kMaxEnumCode && v == std::floor(v)))
+      r.fail(key, fmt::format("value {} is not an integer format code", v));
+    return int(v);
+  };
+  const int h_format = enum_code("H_format");
   if (h_format != tal::kHFormatTSxSy && h_format != tal::kHFormatTLxLySxSy)
     r.fail("H_format", fmt::format("value {} is not supported (expected 1 = T_Sx_Sy or "
                                    "2 = T_Lx_Ly_Sx_Sy)",
@@ -107,7 +117,7 @@ Capture read_tal_capture(const std::filesystem::path& path) {
 
   auto check_grid_format = [&](const std::string& key, bool allow_n3) {
     if (!r.has(key) || r.shape(key).null) return;
-    const int f = int(r.scalar(key));
+    const int f = enum_code(key);
     if (f != tal::kGridFormatXY3 && !(allow_n3 && f == tal::kGridFormatN3))
       r.fail(key, fmt::format("value {} is not supported (expected 2 = X_Y_3)", f));
   };

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -83,6 +84,21 @@ void check_obj_records(const std::filesystem::path& path, const SourceLocation& 
 // one byte per property of every record, binary or ASCII).
 constexpr std::size_t kPlyHeaderMax = 64 * 1024;  // a header longer than this is not a mesh
 
+// "property TYPE NAME" or "property list COUNT_TYPE ITEM_TYPE NAME", with PLY's scalar types
+// (Assimp leaks its half-built mesh on a malformed list property: found by fuzzing).
+bool valid_ply_property(std::istringstream& words) {
+  static const std::set<std::string> kTypes = {
+      "char",  "uchar", "short",  "ushort", "int",    "uint",   "float",   "double", "int8",
+      "uint8", "int16", "uint16", "int32",  "uint32", "float32", "float64"};
+  std::string type, name;
+  if (!(words >> type)) return false;
+  if (type == "list") {
+    std::string count_type;
+    if (!(words >> count_type >> type) || !kTypes.count(count_type)) return false;
+  }
+  return kTypes.count(type) && bool(words >> name);
+}
+
 void check_ply_header(const std::filesystem::path& path, const SourceLocation& by) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
@@ -116,6 +132,7 @@ void check_ply_header(const std::filesystem::path& path, const SourceLocation& b
       elements.push_back(e);
     } else if (word == "property") {
       if (elements.empty()) fail("PLY property before any element");
+      if (!valid_ply_property(words)) fail("malformed PLY property line '" + line + "'");
       ++elements.back().properties;
     } else if (word == "end_header") {
       ended = true;
