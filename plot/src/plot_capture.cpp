@@ -234,15 +234,16 @@ std::pair<std::filesystem::path, std::string> flight_video(const Capture& c, con
       const float* h = histogram(c, s.laser, ix, iy);
       for (int k = s.begin; k < s.end; ++k) peak = std::max(peak, h[k]);
     }
-  const auto [px, py] = picture_axes(c);
+  // A pair, not a structured binding: clang 14 (the sanitized build) cannot capture bindings.
+  const std::pair<AxisSpec, AxisSpec> axes = picture_axes(c);
   auto frame = [&](int i) {
     const int k = s.begin + i;
     HeatmapSpec spec;
     const double t = c.t_start + (k + 0.5) * c.delta_t;
     spec.title = titled(s.label, fmt::format("light in flight: bin {}, t = {:.3f} m ({:.0f} ps){}",
                                              k, t, picoseconds(t), laser_note(c, s)));
-    spec.x = px;
-    spec.y = py;
+    spec.x = axes.first;
+    spec.y = axes.second;
     spec.value_label = "bin value";
     spec.lo = 0.0f;
     spec.hi = peak > 0.0f ? peak : 1.0f;  // one scale for the whole video
