@@ -155,7 +155,10 @@ Volume phasor_reconstruct(const Capture& prepared, const PhasorOptions& opts) {
         if (uy != 0.0) zmax2 = std::min(zmax2, Dy * Dy * (1.0 / (lam * lam * uy * uy) - 1.0));
         if (zmax2 <= 0.0) continue;
         const double zmax = std::sqrt(zmax2);
-        const int planes = zmax >= 1e299 ? nz : std::clamp(int(std::ceil((zmax - z0) / dz)), 0, nz);
+        // Clamped as a double: zmax is up to 1e150 (the sentinel's root, at ux = uy = 0), whose
+        // cast to int is undefined behaviour (UBSan, docs/reliability.md).
+        const double reach = std::ceil((zmax - z0) / dz);
+        const int planes = reach >= nz ? nz : reach <= 0.0 ? 0 : int(reach);
         if (planes == 0) continue;
         const std::complex<double> a(field[b * plane + std::size_t(kx) * py + ky]);
         accumulate_planes(a, std::sqrt(k2), z0, dz, planes, re, im);
