@@ -89,7 +89,20 @@ std::pair<int, long long> run_measured(const std::vector<std::string>& args, con
 // 16 x 16 laser spots x 16 x 16 sensor spots x 512 bins: H is 128 MiB of float32. Streamed
 // one laser spot's slab (512 KiB) at a time, the render adds a few MiB to the resident set of
 // the same program rendering a 2 x 2 x 2 x 2 capture (the libraries alone take about 60 MiB).
+// AddressSanitizer's quarantine holds up to 256 MiB of freed memory and its shadow adds to the
+// RSS, so the bound below is not the program's under .ci/sanitize (docs/reliability.md).
+#if defined(__SANITIZE_ADDRESS__)
+#define ELLIPSIS_TEST_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ELLIPSIS_TEST_UNDER_ASAN 1
+#endif
+#endif
+
 TEST(CliModes, StreamedExhaustiveRenderStaysBelowItsOutput) {
+#ifdef ELLIPSIS_TEST_UNDER_ASAN
+  GTEST_SKIP() << "peak RSS is not the program's under AddressSanitizer";
+#endif
   const fs::path d = fresh_dir("rss");
   std::ofstream(d / "big.yaml")
       << "scene: {objects: [{shape: quad, size: [0.4, 0.4], position: [0, 0, 0.5]}]}\n"
