@@ -183,10 +183,17 @@ void ConfigNode::reject_unread_keys() const {
   const std::string listed = fmt::format("{}", fmt::join(valid, ", "));
   if (!m_node.IsMap()) fail("expected a map with keys " + listed);
   for (auto it = m_node.begin(); it != m_node.end(); ++it) {
-    const std::string key = it->first.as<std::string>();
-    if (std::find(valid.begin(), valid.end(), key) != valid.end()) continue;
     const std::string where = m_path.empty() ? "at the top level" : "in '" + m_path + "'";
     const SourceLocation at = m_doc->locate(it->first);
+    // YAML allows any node as a key ("? [a, b]: 1"); ours are names.
+    if (!it->first.IsScalar())
+      throw ConfigError(at.line > 0 ? at : m_location,
+                        fmt::format("a key {} must be a name, not a YAML {}", where,
+                                    it->first.IsMap()        ? "map"
+                                    : it->first.IsSequence() ? "sequence"
+                                                             : "null"));
+    const std::string key = it->first.Scalar();
+    if (std::find(valid.begin(), valid.end(), key) != valid.end()) continue;
     throw ConfigError(at.line > 0 ? at : m_location,
                       fmt::format("unknown key '{}' {}; valid keys: {}", key, where, listed));
   }
