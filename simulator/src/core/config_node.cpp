@@ -55,6 +55,31 @@ std::shared_ptr<ConfigDocument> ConfigDocument::load_file(const std::filesystem:
   return doc;
 }
 
+namespace {
+
+// Keys are names. YAML allows any node as a key ("? [a, b]: 1"); such a key can never be valid,
+// so the whole document is checked when it loads: the error comes first, whichever section
+// holds it and whenever that section's parser runs.
+void reject_non_name_keys(const YAML::Node& node, const std::string& path, const std::string& file) {
+  if (node.IsSequence()) {
+    for (const auto& item : node) reject_non_name_keys(item, path, file);
+    return;
+  }
+  if (!node.IsMap()) return;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    if (!it->first.IsScalar())
+      throw ConfigError(
+          mark_location(file, it->first.Mark()),
+          fmt::format("a key {} must be a name, not a YAML {}",
+                      path.empty() ? "at the top level" : "in '" + path + "'",
+                      it->first.IsMap() ? "map" : it->first.IsSequence() ? "sequence" : "null"));
+    const std::string key = it->first.Scalar();
+    reject_non_name_keys(it->second, path.empty() ? key : path + "." + key, file);
+  }
+}
+
+}  // namespace
+
 std::shared_ptr<ConfigDocument> ConfigDocument::load_string(const std::string& text,
                                                             const std::string& name) {
   auto doc = std::make_shared<ConfigDocument>();
@@ -69,6 +94,7 @@ std::shared_ptr<ConfigDocument> ConfigDocument::load_string(const std::string& t
   if (!doc->m_root.IsMap())
     throw ConfigError(mark_location(name, doc->m_root.Mark()),
                       "the top level of a config must be a map of keys");
+  reject_non_name_keys(doc->m_root, "", name);
   return doc;
 }
 
