@@ -44,7 +44,7 @@ int run_bench(const BenchArgs& a) {
   std::string line;
   for (const auto& l : config.bench.ladders) {
     const auto t = time_to_error(report.runs, l.method, 0.01);
-    line += fmt::format("{}{} to 1 %: {}", line.empty() ? "" : "; ", to_string(l.method),
+    line += fmt::format("{}{} to 1 %: {}", line.empty() ? "" : "; ", l.method,
                         t ? fmt::format("{:.3g} s", *t) : "not reached");
   }
   fmt::print(stderr, "ellipsis bench: {} rungs, {} threads, {:.1f} s; {} -> {}\n",

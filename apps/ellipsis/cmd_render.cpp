@@ -107,7 +107,7 @@ int run_render(const RenderArgs& a) {
   fmt::print(stderr,
              "ellipsis render: {} {} {}x{} sensor grid, {} laser spot{}, {} bins, {} triangles, {} "
              "samples, {} thread{}: {:.2f} s render + {:.2f} s scene{} -> {}\n",
-             to_string(config.render.method), to_string(config.capture.mode),
+             config.render.method, to_string(config.capture.mode),
              config.capture.grid[0], config.capture.grid[1], result.capture.laser_points(),
              result.capture.laser_points() > 1 ? "s" : "",
              config.time.bins, s.triangles, s.samples_per_point, s.threads, s.threads > 1 ? "s" : "",

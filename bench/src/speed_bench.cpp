@@ -168,7 +168,7 @@ BenchReport run_speed_bench(const BenchConfig& config, const BenchOptions& optio
         options.log(
             fmt::format("{:<11} {} {:>8g}: {:8.3f} s, {:>7} samples, rel L2 {:.3e}, "
                         "max bin {:.3e}, p99.9 bin {:.3e}{}",
-                        to_string(run.method), to_string(run.kind), run.budget, run.seconds,
+                        run.method, to_string(run.kind), run.budget, run.seconds,
                         run.samples, run.rel_l2, run.max_bin, run.p999_bin, orders));
       }
       report.runs.push_back(run);

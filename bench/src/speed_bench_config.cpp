@@ -17,24 +17,35 @@
 //
 // The rest of the file is parsed as a render config, to which `bench` is one more valid key.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 
 #include "ellipsis/bench/speed_bench.h"
+#include "ellipsis/render/estimator.h"
 
 namespace ellipsis {
 
 namespace {
 
-RenderMethod method_from(const ConfigNode& n, const std::string& name) {
-  if (name == "pathtrace") return RenderMethod::Pathtrace;
-  if (name == "ellipsoidal") return RenderMethod::Ellipsoidal;
-  n.fail(fmt::format("'{}' is not one of: pathtrace, ellipsoidal", name));
+// `name` when an estimator registered it (render/estimator.h), a located error otherwise.
+std::string method_from(const ConfigNode& n, const std::string& name) {
+  const std::vector<std::string> names = estimator_names();
+  if (std::find(names.begin(), names.end(), name) != names.end()) return name;
+  n.fail(fmt::format("'{}' is not one of: {}", name, fmt::join(names, ", ")));
 }
 
-std::vector<long long> default_ladder(RenderMethod m) {
+// The baseline first, then every other registered estimator.
+std::vector<std::string> default_methods() {
+  std::vector<std::string> out{kBaselineMethod};
+  for (const std::string& name : estimator_names())
+    if (name != kBaselineMethod) out.push_back(name);
+  return out;
+}
+
+std::vector<long long> default_ladder(const std::string& m) {
   std::vector<long long> out;
-  const long long lo = m == RenderMethod::Pathtrace ? 64 : 1;
+  const long long lo = m == kBaselineMethod ? 64 : 1;
   for (long long s = lo; s <= lo * 64; s *= 2) out.push_back(s);
   return out;
 }
@@ -49,10 +60,10 @@ void check_increasing(const ConfigNode& n, const std::vector<T>& v) {
 }
 
 // A map keyed by method names that must all be among `methods`.
-void check_method_map(const ConfigNode& n, const std::vector<RenderMethod>& methods) {
-  for (const char* key : {"pathtrace", "ellipsoidal"}) {
+void check_method_map(const ConfigNode& n, const std::vector<std::string>& methods) {
+  for (const std::string& key : estimator_names()) {
     if (!n.has(key)) continue;
-    const RenderMethod m = method_from(n, key);
+    const std::string m = method_from(n, key);
     if (std::find(methods.begin(), methods.end(), m) == methods.end())
       n.child(key).fail(fmt::format("'{}' is not in bench.methods", key));
   }
@@ -68,14 +79,14 @@ const char* to_string(BudgetKind kind) {
 BenchSettings parse_bench_settings(const ConfigNode& bench) {
   BenchSettings s;
 
-  std::vector<RenderMethod> methods{RenderMethod::Pathtrace, RenderMethod::Ellipsoidal};
+  std::vector<std::string> methods = default_methods();
   const ConfigNode mn = bench.child("methods");
   if (mn.defined()) {
     if (!mn.is_sequence() || mn.size() == 0) mn.fail("expected a non-empty list of methods");
     methods.clear();
     for (std::size_t i = 0; i < mn.size(); ++i) {
       const ConfigNode e = mn.element(i);
-      const RenderMethod m = method_from(e, e.as_string());
+      const std::string m = method_from(e, e.as_string());
       if (std::find(methods.begin(), methods.end(), m) != methods.end()) e.fail("listed twice");
       methods.push_back(m);
     }
@@ -86,10 +97,10 @@ BenchSettings parse_bench_settings(const ConfigNode& bench) {
   check_method_map(ladder, methods);
   check_method_map(tl, methods);
   check_method_map(ps, methods);
-  for (RenderMethod m : methods) {
+  for (const std::string& m : methods) {
     BenchLadder l;
     l.method = m;
-    const char* key = to_string(m);
+    const std::string& key = m;
     const ConfigNode ln = ladder.child(key);
     if (ln.defined()) {
       l.samples = ln.as_ints();

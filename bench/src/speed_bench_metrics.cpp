@@ -74,7 +74,7 @@ struct Point {
 };
 
 // A method's runs with positive time and error, sorted by time.
-std::vector<Point> curve(const std::vector<BenchRun>& runs, RenderMethod method) {
+std::vector<Point> curve(const std::vector<BenchRun>& runs, const std::string& method) {
   std::vector<Point> pts;
   for (const auto& r : runs)
     if (r.method == method && r.seconds > 0 && r.rel_l2 > 0)
@@ -86,7 +86,7 @@ std::vector<Point> curve(const std::vector<BenchRun>& runs, RenderMethod method)
 
 }  // namespace
 
-std::optional<double> time_to_error(const std::vector<BenchRun>& runs, RenderMethod method,
+std::optional<double> time_to_error(const std::vector<BenchRun>& runs, const std::string& method,
                                     double target) {
   const std::vector<Point> pts = curve(runs, method);
   if (pts.empty() || !(target > 0)) return std::nullopt;
@@ -103,7 +103,7 @@ std::optional<double> time_to_error(const std::vector<BenchRun>& runs, RenderMet
   return std::nullopt;
 }
 
-std::optional<double> error_at_time(const std::vector<BenchRun>& runs, RenderMethod method,
+std::optional<double> error_at_time(const std::vector<BenchRun>& runs, const std::string& method,
                                     double seconds) {
   const std::vector<Point> pts = curve(runs, method);
   if (pts.empty() || !(seconds > 0)) return std::nullopt;
@@ -124,7 +124,7 @@ std::optional<double> error_at_time(const std::vector<BenchRun>& runs, RenderMet
   return std::exp(pts.back().log_e);
 }
 
-std::pair<double, double> power_law_fit(const std::vector<BenchRun>& runs, RenderMethod method) {
+std::pair<double, double> power_law_fit(const std::vector<BenchRun>& runs, const std::string& method) {
   const std::vector<Point> pts = curve(runs, method);
   if (pts.empty()) return {0.0, 0.0};
   double mx = 0, my = 0;

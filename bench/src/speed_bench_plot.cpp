@@ -20,9 +20,18 @@ constexpr int kW = 820, kH = 560, kLeft = 86, kRight = 24, kTop = 44, kBottom = 
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 const cv::Scalar kBlack(0, 0, 0), kGrid(225, 225, 225), kWhite(255, 255, 255);
 
-cv::Scalar method_colour(RenderMethod m) {
-  // BGR: blue for path tracing, orange for ellipsoidal connections.
-  return m == RenderMethod::Pathtrace ? cv::Scalar(180, 119, 31) : cv::Scalar(14, 127, 255);
+// BGR: blue for the baseline (path tracing), orange for the first other estimator
+// (ellipsoidal connections), then green, red and purple for any further ones.
+cv::Scalar method_colour(const std::vector<std::string>& methods, const std::string& m) {
+  static const cv::Scalar kPalette[] = {{14, 127, 255}, {44, 160, 44}, {40, 39, 214},
+                                        {189, 103, 148}};
+  if (m == kBaselineMethod) return {180, 119, 31};
+  std::size_t k = 0;
+  for (const std::string& other : methods) {
+    if (other == m) break;
+    if (other != kBaselineMethod) ++k;
+  }
+  return kPalette[k % std::size(kPalette)];
 }
 
 std::string decade_label(int k) {
@@ -117,20 +126,20 @@ void write_speed_plot(const BenchReport& report, const std::filesystem::path& pa
   }
 
   // Curves in ladder order (coarse to fine, as run), with markers.
-  std::vector<RenderMethod> methods;
+  std::vector<std::string> methods;
   for (const auto& r : report.runs)
     if (std::find(methods.begin(), methods.end(), r.method) == methods.end())
       methods.push_back(r.method);
-  for (RenderMethod m : methods) {
+  for (const std::string& m : methods) {
     std::vector<std::pair<double, double>> pts;
     for (const auto& r : report.runs)
       if (r.method == m && r.seconds > 0 && r.rel_l2 > 0) pts.push_back({r.seconds, r.rel_l2});
-    const cv::Scalar c = method_colour(m);
+    const cv::Scalar c = method_colour(methods, m);
     for (std::size_t i = 1; i < pts.size(); ++i)
       cv::line(img, {px(pts[i - 1].first), py(pts[i - 1].second)},
                {px(pts[i].first), py(pts[i].second)}, c, 2, cv::LINE_AA);
     for (const auto& [t, e] : pts) {
-      if (m == RenderMethod::Pathtrace)
+      if (m == kBaselineMethod)
         cv::circle(img, {px(t), py(e)}, 4, c, cv::FILLED, cv::LINE_AA);
       else
         cv::rectangle(img, cv::Rect(px(t) - 4, py(e) - 4, 9, 9), c, cv::FILLED);
@@ -143,13 +152,13 @@ void write_speed_plot(const BenchReport& report, const std::filesystem::path& pa
   cv::rectangle(img, cv::Rect(lx, ly, 160, 12 + 20 * int(methods.size())), kBlack, 1);
   for (std::size_t i = 0; i < methods.size(); ++i) {
     const int y = ly + 16 + 20 * int(i);
-    const cv::Scalar c = method_colour(methods[i]);
+    const cv::Scalar c = method_colour(methods, methods[i]);
     cv::line(img, {lx + 8, y}, {lx + 38, y}, c, 2, cv::LINE_AA);
-    if (methods[i] == RenderMethod::Pathtrace)
+    if (methods[i] == kBaselineMethod)
       cv::circle(img, {lx + 23, y}, 4, c, cv::FILLED, cv::LINE_AA);
     else
       cv::rectangle(img, cv::Rect(lx + 19, y - 4, 9, 9), c, cv::FILLED);
-    put(img, to_string(methods[i]), {lx + 46, y + 5});
+    put(img, methods[i], {lx + 46, y + 5});
   }
 
   // Title and axis labels (the y label rotated a quarter turn).

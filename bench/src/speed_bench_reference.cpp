@@ -30,7 +30,11 @@ namespace {
 
 constexpr unsigned long long kSeedA = 0x5eed0000aULL, kSeedB = 0x5eed0000bULL;
 // 02: the per-order transients follow H (a count, the first order, then error and data each).
-constexpr char kMagic[8] = {'E', 'L', 'L', 'R', 'E', 'F', '0', '2'};
+// 03: the method is its render.method name (length, then bytes), not a code for one of two.
+constexpr char kMagic[8] = {'E', 'L', 'L', 'R', 'E', 'F', '0', '3'};
+
+// A cached method name longer than this is a corrupt file, not an estimator's name.
+constexpr std::uint64_t kMaxMethodName = 256;
 
 std::string file_bytes(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -49,7 +53,7 @@ bool get(std::istream& in, T& v) {
   return bool(in.read(reinterpret_cast<char*>(&v), sizeof(T)));
 }
 
-RenderConfig reference_config(const RenderConfig& render, RenderMethod method, long long samples) {
+RenderConfig reference_config(const RenderConfig& render, const std::string& method, long long samples) {
   RenderConfig c = render;
   c.render.method = method;
   c.render.samples = samples;
@@ -75,12 +79,14 @@ std::optional<BenchReference> load_cached(const std::filesystem::path& file,
   std::string id(len, '\0');
   if (!in.read(id.data(), std::streamsize(len)) || id != identity) return std::nullopt;
   BenchReference r;
-  std::int32_t method = 0;
+  std::uint64_t name_len = 0;
+  if (!get(in, name_len) || name_len > kMaxMethodName) return std::nullopt;
+  r.method.assign(name_len, '\0');
+  if (!in.read(r.method.data(), std::streamsize(name_len))) return std::nullopt;
   std::uint64_t n = 0;
-  if (!get(in, method) || !get(in, r.samples) || !get(in, r.rel_l2_error) || !get(in, r.seconds) ||
+  if (!get(in, r.samples) || !get(in, r.rel_l2_error) || !get(in, r.seconds) ||
       !get(in, n) || n > (1ULL << 34))
     return std::nullopt;
-  r.method = method == 0 ? RenderMethod::Pathtrace : RenderMethod::Ellipsoidal;
   r.H.resize(n);
   if (!in.read(reinterpret_cast<char*>(r.H.data()), std::streamsize(n * sizeof(float))))
     return std::nullopt;
@@ -109,7 +115,8 @@ void store(const BenchReference& r, const std::string& identity,
     out.write(kMagic, 8);
     put(out, std::uint64_t(identity.size()));
     out.write(identity.data(), std::streamsize(identity.size()));
-    put(out, std::int32_t(r.method == RenderMethod::Pathtrace ? 0 : 1));
+    put(out, std::uint64_t(r.method.size()));
+    out.write(r.method.data(), std::streamsize(r.method.size()));
     put(out, r.samples);
     put(out, r.rel_l2_error);
     put(out, r.seconds);
@@ -131,7 +138,7 @@ void store(const BenchReference& r, const std::string& identity,
   side.replace_extension(".yaml");
   write_text_atomically(side, fmt::format("# ellipsis bench reference: {}, {} samples, estimated "
                                           "relative L2 error {:.3e}, rendered in {:.1f} s\n{}",
-                                          to_string(r.method), r.samples, r.rel_l2_error,
+                                          r.method, r.samples, r.rel_l2_error,
                                           r.seconds, identity));
 }
 
@@ -146,7 +153,7 @@ std::string hash_hex(const std::string& text) {
   return fmt::format("{:016x}", h);
 }
 
-std::string reference_identity(const RenderConfig& render, RenderMethod method, long long samples) {
+std::string reference_identity(const RenderConfig& render, const std::string& method, long long samples) {
   std::string id = fmt::format("# reference identity v2\nellipsis: {}\nestimator_revision: {}\n",
                                version_string(), kEstimatorRevision) +
                    to_yaml(reference_config(render, method, samples));
@@ -167,7 +174,7 @@ std::filesystem::path default_reference_cache_dir() {
   return std::filesystem::temp_directory_path() / "ellipsis_bench_ref";
 }
 
-BenchReference get_reference(const RenderConfig& render, RenderMethod method, long long samples,
+BenchReference get_reference(const RenderConfig& render, const std::string& method, long long samples,
                              const std::filesystem::path& cache_dir, int threads,
                              const BenchLog& log) {
   if (samples < 2) throw InputError("bench: the reference needs at least 2 samples");
@@ -180,12 +187,12 @@ BenchReference get_reference(const RenderConfig& render, RenderMethod method, lo
       cached->key = key;
       if (log)
         log(fmt::format("reference: cached {} ({} {} samples, error {:.2e})", file.string(),
-                        to_string(method), cached->samples, cached->rel_l2_error));
+                        method, cached->samples, cached->rel_l2_error));
       return *cached;
     }
   }
   if (log)
-    log(fmt::format("reference: rendering {} with {} samples (two halves)", to_string(method),
+    log(fmt::format("reference: rendering {} with {} samples (two halves)", method,
                     samples));
   RenderConfig c = reference_config(render, method, samples / 2);
   RenderOptions opt;

@@ -16,8 +16,8 @@ namespace ellipsis {
 
 namespace {
 
-std::vector<RenderMethod> methods_of(const BenchReport& r) {
-  std::vector<RenderMethod> out;
+std::vector<std::string> methods_of(const BenchReport& r) {
+  std::vector<std::string> out;
   for (const auto& run : r.runs)
     if (std::find(out.begin(), out.end(), run.method) == out.end()) out.push_back(run.method);
   return out;
@@ -33,7 +33,7 @@ std::string seconds_str(double s) {
 struct Matched {
   double t, e_base, e_other;
 };
-std::vector<Matched> matched_times(const BenchReport& r, RenderMethod base, RenderMethod other) {
+std::vector<Matched> matched_times(const BenchReport& r, const std::string& base, std::string other) {
   std::set<double> times;
   for (const auto& run : r.runs)
     if (run.method == base || run.method == other) times.insert(run.seconds);
@@ -47,7 +47,7 @@ std::vector<Matched> matched_times(const BenchReport& r, RenderMethod base, Rend
 
 // A power-law fit is used to extrapolate only when it rests on >= 3 runs and its slope is that
 // of a converging Monte Carlo estimator (a fixed per-render cost, e.g., flattens short ladders).
-bool fit_is_sane(const std::vector<BenchRun>& runs, RenderMethod m) {
+bool fit_is_sane(const std::vector<BenchRun>& runs, const std::string& m) {
   int n = 0;
   for (const auto& r : runs) n += r.method == m && r.seconds > 0 && r.rel_l2 > 0;
   const double b = power_law_fit(runs, m).second;
@@ -72,7 +72,7 @@ void write_results_csv(const BenchReport& report, const std::filesystem::path& p
   for (const auto& r : report.runs) {
     out << fmt::format(
         "{},{:g},{:.6g},{},{:.6e},{:.6e},{},{},{:.6e},{:.6e},{:.6g},{},{},{:.6e},{:.6e},{:.6g}",
-        to_string(r.method), r.budget, r.seconds, r.samples, r.rel_l2, r.max_bin,
+        r.method, r.budget, r.seconds, r.samples, r.rel_l2, r.max_bin,
         to_string(r.kind), r.repeats, r.rel_l2_corrected, r.rel_sum, r.seconds_scene, r.threads,
         r.triangles, report.reference.rel_l2_error, r.p999_bin, r.cpu_seconds);
     for (std::size_t k = 0; k < orders; ++k)
@@ -100,7 +100,7 @@ void write_summary_md(const BenchReport& report, const std::filesystem::path& pa
   o << fmt::format(
       "- Reference: {}, {} samples (two independent halves), estimated relative L2 "
       "error {:.2e}{}; cache key {}{}\n\n",
-      to_string(ref.method), ref.samples, ref.rel_l2_error,
+      ref.method, ref.samples, ref.rel_l2_error,
       ref.seconds > 0 ? fmt::format(", rendered in {}", seconds_str(ref.seconds)) : "", ref.key,
       ref.from_cache ? " (loaded from the cache)" : "");
   o << "Times are the renderer's wall seconds of its estimator passes (scene build excluded). "
@@ -128,7 +128,7 @@ void write_summary_md(const BenchReport& report, const std::filesystem::path& pa
        "|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : report.runs)
     o << fmt::format("| {} | {:g} {} | {:.4g} | {} | {:.3e} | {:.3e} | {:.3e} | {:.2e} |\n",
-                     to_string(r.method), r.budget, to_string(r.kind), r.seconds, r.samples,
+                     r.method, r.budget, to_string(r.kind), r.seconds, r.samples,
                      r.rel_l2, r.max_bin, r.p999_bin, r.rel_sum);
   o << "\n";
   write_text_atomically(path, o.str());
@@ -145,7 +145,7 @@ void error_tables(std::ostringstream& o, const BenchReport& report, const std::s
   const auto methods = methods_of(report);
   std::vector<std::optional<double>> t1(methods.size());
   for (std::size_t i = 0; i < methods.size(); ++i) {
-    const RenderMethod me = methods[i];
+    const std::string me = methods[i];
     t1[i] = time_to_error(report.runs, me, 0.01);
     const BenchRun* best = nullptr;
     for (const auto& r : report.runs)
@@ -164,28 +164,28 @@ void error_tables(std::ostringstream& o, const BenchReport& report, const std::s
     } else {
       t1s = "not reached";
     }
-    o << fmt::format("| {} | {} | {:.2e} ({}) | {:.2f} |\n", to_string(me), t1s,
+    o << fmt::format("| {} | {} | {:.2e} ({}) | {:.2f} |\n", me, t1s,
                      best ? best->rel_l2 : 0.0, best ? seconds_str(best->seconds) : "-", b);
   }
   o << "\n";
 
-  const RenderMethod base =
-      std::find(methods.begin(), methods.end(), RenderMethod::Pathtrace) != methods.end()
-          ? RenderMethod::Pathtrace
-          : (methods.empty() ? RenderMethod::Pathtrace : methods.front());
+  const std::string base =
+      std::find(methods.begin(), methods.end(), kBaselineMethod) != methods.end()
+          ? kBaselineMethod
+          : (methods.empty() ? kBaselineMethod : methods.front());
   for (std::size_t i = 0; i < methods.size(); ++i) {
-    const RenderMethod other = methods[i];
+    const std::string other = methods[i];
     if (other == base) continue;
-    o << fmt::format("## Equal-time MSE ratio: MSE({}) / MSE({}){}\n\n", to_string(base),
-                     to_string(other), what);
+    o << fmt::format("## Equal-time MSE ratio: MSE({}) / MSE({}){}\n\n", base,
+                     other, what);
     o << fmt::format(
         "Above 1, {} reaches a lower error in the same time; interpolated in log-log "
         "between ladder points.\n\n",
-        to_string(other));
+        other);
     const auto matched = matched_times(report, base, other);
     if (!matched.empty()) {
       o << fmt::format("| seconds | error {} | error {} | MSE ratio |\n|---|---|---|---|\n",
-                       to_string(base), to_string(other));
+                       base, other);
       for (const auto& mt : matched)
         o << fmt::format("| {} | {:.3e} | {:.3e} | {:.3g} |\n", seconds_str(mt.t), mt.e_base,
                          mt.e_other, (mt.e_base / mt.e_other) * (mt.e_base / mt.e_other));
@@ -200,7 +200,7 @@ void error_tables(std::ostringstream& o, const BenchReport& report, const std::s
           "The ladders' time ranges do not overlap: {} extrapolated along its fitted "
           "power law (slope {:.2f}).\n\n| seconds | error {} (extrapolated) | error "
           "{} | MSE ratio |\n|---|---|---|---|\n",
-          to_string(base), bb, to_string(base), to_string(other));
+          base, bb, base, other);
       for (const auto& r : report.runs) {
         if (r.method != other || !(r.seconds > 0) || !(r.rel_l2 > 0)) continue;
         const double eb = std::exp(ab + bb * std::log(r.seconds));
@@ -212,8 +212,8 @@ void error_tables(std::ostringstream& o, const BenchReport& report, const std::s
     }
     const auto jb = std::find(methods.begin(), methods.end(), base) - methods.begin();
     if (t1[i] && std::size_t(jb) < methods.size() && t1[jb])
-      o << fmt::format("\nTime-to-1 % speed-up of {} over {}: **{:.3g}x**\n", to_string(other),
-                       to_string(base), *t1[jb] / *t1[i]);
+      o << fmt::format("\nTime-to-1 % speed-up of {} over {}: **{:.3g}x**\n", other,
+                       base, *t1[jb] / *t1[i]);
     o << "\n";
   }
 }

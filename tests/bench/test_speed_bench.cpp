@@ -79,7 +79,7 @@ TEST(SpeedBenchError, HalfDifference) {
               1e-12);
 }
 
-std::vector<BenchRun> ladder(RenderMethod m, std::vector<std::pair<double, double>> te) {
+std::vector<BenchRun> ladder(std::string m, std::vector<std::pair<double, double>> te) {
   std::vector<BenchRun> out;
   for (auto [t, e] : te) {
     BenchRun r;
@@ -93,20 +93,20 @@ std::vector<BenchRun> ladder(RenderMethod m, std::vector<std::pair<double, doubl
 
 TEST(SpeedBenchSummary, TimeToErrorInterpolatesInLogLog) {
   // e = 0.1 t^-1/2 exactly: 1 % at t = 100; rungs at 1, 16, 256 bracket it between 16 and 256.
-  auto runs = ladder(RenderMethod::Pathtrace, {{256, 0.1 / 16}, {1, 0.1}, {16, 0.1 / 4}});
-  const auto t = time_to_error(runs, RenderMethod::Pathtrace, 0.01);
+  auto runs = ladder(kBaselineMethod, {{256, 0.1 / 16}, {1, 0.1}, {16, 0.1 / 4}});
+  const auto t = time_to_error(runs, kBaselineMethod, 0.01);
   ASSERT_TRUE(t);
   EXPECT_NEAR(*t, 100.0, 1e-9);
-  EXPECT_FALSE(time_to_error(runs, RenderMethod::Pathtrace, 1e-4));
-  EXPECT_FALSE(time_to_error(runs, RenderMethod::Ellipsoidal, 0.01));
-  EXPECT_NEAR(*time_to_error(runs, RenderMethod::Pathtrace, 0.5), 1.0, 1e-12);  // first rung
-  const auto [a, b] = power_law_fit(runs, RenderMethod::Pathtrace);
+  EXPECT_FALSE(time_to_error(runs, kBaselineMethod, 1e-4));
+  EXPECT_FALSE(time_to_error(runs, kDefaultReferenceMethod, 0.01));
+  EXPECT_NEAR(*time_to_error(runs, kBaselineMethod, 0.5), 1.0, 1e-12);  // first rung
+  const auto [a, b] = power_law_fit(runs, kBaselineMethod);
   EXPECT_NEAR(b, -0.5, 1e-12);
   EXPECT_NEAR(a, std::log(0.1), 1e-12);
   // Error at t = 4 (between 1 and 16): 0.1 / 2.
-  EXPECT_NEAR(*error_at_time(runs, RenderMethod::Pathtrace, 4.0), 0.05, 1e-12);
-  EXPECT_FALSE(error_at_time(runs, RenderMethod::Pathtrace, 0.5));
-  EXPECT_FALSE(error_at_time(runs, RenderMethod::Pathtrace, 300.0));
+  EXPECT_NEAR(*error_at_time(runs, kBaselineMethod, 4.0), 0.05, 1e-12);
+  EXPECT_FALSE(error_at_time(runs, kBaselineMethod, 0.5));
+  EXPECT_FALSE(error_at_time(runs, kBaselineMethod, 300.0));
 }
 
 TEST(SpeedBenchConfig, ParsesSectionAndRejectsUnknownKeys) {
@@ -128,11 +128,11 @@ time: {bins: 32, bin_width: 0.02, start: 0.9}
 )");
   const BenchConfig c = load_bench_config(good, {"bench.repeats=3"});
   ASSERT_EQ(c.bench.ladders.size(), 2u);
-  EXPECT_EQ(c.bench.ladders[0].method, RenderMethod::Ellipsoidal);
+  EXPECT_EQ(c.bench.ladders[0].method, kDefaultReferenceMethod);
   EXPECT_EQ(c.bench.ladders[0].samples, (std::vector<long long>{1, 2, 4}));
   EXPECT_EQ(c.bench.ladders[1].time_budgets, (std::vector<double>{0.05}));
   EXPECT_EQ(c.bench.ladders[1].pass_samples, 8);
-  EXPECT_EQ(c.bench.reference_method, RenderMethod::Ellipsoidal);
+  EXPECT_EQ(c.bench.reference_method, kDefaultReferenceMethod);
   EXPECT_EQ(c.bench.reference_samples, 64);
   EXPECT_EQ(c.bench.repeats, 3);
   EXPECT_EQ(c.render.capture.grid[0], 4);
@@ -203,12 +203,12 @@ bench:
 TEST(SpeedBenchReference, CachedByConfigHash) {
   const fs::path d = scratch("cache");
   const BenchConfig c = tiny_config(d);
-  const BenchReference a = get_reference(c.render, RenderMethod::Ellipsoidal, 256, d / "c", 1);
+  const BenchReference a = get_reference(c.render, kDefaultReferenceMethod, 256, d / "c", 1);
   EXPECT_FALSE(a.from_cache);
   EXPECT_TRUE(fs::exists(a.file));
   EXPECT_GT(a.rel_l2_error, 0.0);
   EXPECT_LT(a.rel_l2_error, 0.2);
-  const BenchReference b = get_reference(c.render, RenderMethod::Ellipsoidal, 256, d / "c", 1);
+  const BenchReference b = get_reference(c.render, kDefaultReferenceMethod, 256, d / "c", 1);
   EXPECT_TRUE(b.from_cache);
   EXPECT_EQ(a.key, b.key);
   EXPECT_EQ(a.H, b.H);
@@ -217,17 +217,17 @@ TEST(SpeedBenchReference, CachedByConfigHash) {
   RenderConfig seeded = c.render;
   seeded.render.seed = 77;
   seeded.render.samples = 3;
-  EXPECT_EQ(hash_hex(reference_identity(seeded, RenderMethod::Ellipsoidal, 256)), a.key);
+  EXPECT_EQ(hash_hex(reference_identity(seeded, kDefaultReferenceMethod, 256)), a.key);
   RenderConfig moved = c.render;
   moved.objects[0].position[2] = 0.46;
-  EXPECT_NE(hash_hex(reference_identity(moved, RenderMethod::Ellipsoidal, 256)), a.key);
-  EXPECT_NE(hash_hex(reference_identity(c.render, RenderMethod::Ellipsoidal, 512)), a.key);
+  EXPECT_NE(hash_hex(reference_identity(moved, kDefaultReferenceMethod, 256)), a.key);
+  EXPECT_NE(hash_hex(reference_identity(c.render, kDefaultReferenceMethod, 512)), a.key);
   // A reference rendered by another sampler revision is another reference.
-  const std::string id = reference_identity(c.render, RenderMethod::Ellipsoidal, 256);
+  const std::string id = reference_identity(c.render, kDefaultReferenceMethod, 256);
   EXPECT_NE(id.find("estimator_revision: " + std::to_string(kEstimatorRevision) + "\n"),
             std::string::npos);
   // The two halves are independent: twice the samples, about 1/sqrt(2) the error.
-  const BenchReference big = get_reference(c.render, RenderMethod::Ellipsoidal, 1024, {}, 1);
+  const BenchReference big = get_reference(c.render, kDefaultReferenceMethod, 1024, {}, 1);
   EXPECT_FALSE(big.from_cache);
   EXPECT_LT(big.rel_l2_error, a.rel_l2_error);
 }

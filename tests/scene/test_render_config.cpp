@@ -36,7 +36,7 @@ TEST(Config, DefaultsAreTheContractDefaults) {
   EXPECT_DOUBLE_EQ(c.time.bin_width, 0.01);
   EXPECT_DOUBLE_EQ(c.time.start, 0.0);
   EXPECT_FALSE(c.time.include_device_legs);
-  EXPECT_EQ(c.render.method, RenderMethod::Ellipsoidal);
+  EXPECT_EQ(c.render.method, "ellipsoidal");
   EXPECT_EQ(c.render.samples, 64);
   EXPECT_TRUE(c.render.visibility);
   EXPECT_DOUBLE_EQ(c.wall.albedo, 1.0);
@@ -77,7 +77,9 @@ TEST(Config, ImpossibleParameters) {
   config_error([] { parse("scene: {objects: [{shape: disk, size: [0.1, 0.2]}]}\n"); });
   config_error([] { parse("scene: {objects: [{shape: mesh}]}\n"); });
   config_error([] { parse("scene: {objects: [{size: [1, 1]}]}\n"); });  // shape missing
-  config_error([] { parse("render: {method: raytrace}\n"); });
+  // An unknown render.method is the render's error, not the parser's: the estimators register
+  // above this room (tests/render/test_estimator_registry.cpp).
+  config_error([] { parse("render: {method: [ellipsoidal]}\n"); });
   config_error([] { parse("render: {guide_rays: -1}\n"); });
 }
 
@@ -129,7 +131,7 @@ TEST(Config, OverridesApplyWithYamlSyntax) {
                                 "scene.objects.0.albedo=0.25", "time.start=1.5"});
   EXPECT_EQ(c.capture.grid[0], 8);
   EXPECT_EQ(c.capture.grid[1], 4);
-  EXPECT_EQ(c.render.method, RenderMethod::Pathtrace);
+  EXPECT_EQ(c.render.method, "pathtrace");
   EXPECT_DOUBLE_EQ(c.objects.at(0).albedo, 0.25);
   EXPECT_DOUBLE_EQ(c.time.start, 1.5);
 }

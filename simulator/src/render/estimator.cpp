@@ -21,6 +21,14 @@ std::vector<std::string> estimator_names() {
   return names;
 }
 
+void require_estimator(const RenderSettings& render) {
+  for (const auto& e : estimator_registry())
+    if (e.name == render.method) return;
+  throw ConfigError(render.method_location,
+                    fmt::format("render.method: no estimator '{}' (registered: {})", render.method,
+                                fmt::join(estimator_names(), ", ")));
+}
+
 std::unique_ptr<Estimator> make_estimator(const std::string& name, const EstimatorInputs& in) {
   for (const auto& e : estimator_registry())
     if (e.name == name) return e.make(in);

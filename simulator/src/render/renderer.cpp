@@ -126,6 +126,7 @@ Capture render_header(const RenderConfig& config) {
 
 RenderResult render(const RenderConfig& config, const RenderOptions& options,
                     const SlabSink& sink, const OrderSlabSink& order_sink) {
+  require_estimator(config.render);
   // Sized before anything is allocated (memory_plan.h): refused with the keys to change.
   const bool by_slab = renders_by_slab(config);
   check_render_fits(config, by_slab && sink);
@@ -149,7 +150,7 @@ RenderResult render(const RenderConfig& config, const RenderOptions& options,
   const EmbreeScene rays(scene);
   const CaptureGeometry geometry = make_capture_geometry(config);
   const std::unique_ptr<Estimator> estimator =
-      make_estimator(to_string(config.render.method), {scene, rays, geometry, config});
+      make_estimator(config.render.method, {scene, rays, geometry, config});
   stats.seconds_scene = seconds_since(t0);
   stats.triangles = scene.triangle_count();
   stats.warnings = scene.warnings;

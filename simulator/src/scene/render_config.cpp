@@ -26,14 +26,6 @@ const char* to_string(CapturePairing mode) {
   return "?";
 }
 
-const char* to_string(RenderMethod method) {
-  switch (method) {
-    case RenderMethod::Ellipsoidal: return "ellipsoidal";
-    case RenderMethod::Pathtrace: return "pathtrace";
-  }
-  return "?";
-}
-
 namespace {
 
 constexpr double kHuge = 1e6;
@@ -168,10 +160,8 @@ RenderConfig parse_render_config(const ConfigNode& root) {
   time.reject_unread_keys();
 
   const ConfigNode render = root.child("render");
-  c.render.method = render.get_choice("method", "ellipsoidal", {"ellipsoidal", "pathtrace"}) ==
-                            "pathtrace"
-                        ? RenderMethod::Pathtrace
-                        : RenderMethod::Ellipsoidal;
+  c.render.method = render.get_string("method", "ellipsoidal");
+  c.render.method_location = render.child("method").location();
   c.render.samples = render.get_int("samples", 64, 1, 1LL << 40);
   c.render.time_budget = render.get_double("time_budget", 0.0, 0.0, 1e7);
   c.render.seed = (unsigned long long)render.get_int("seed", 0, 0, (1LL << 62));
@@ -275,7 +265,7 @@ void write_render_config(YamlWriter& w, const RenderConfig& c) {
   w.key("include_device_legs").value(c.time.include_device_legs);
   w.end_map();
   w.key("render").begin_map();
-  w.key("method").value(to_string(c.render.method));
+  w.key("method").value(c.render.method);
   w.key("samples").value(c.render.samples);
   w.key("time_budget").value(c.render.time_budget);
   w.key("seed").value(c.render.seed);

@@ -22,10 +22,17 @@
 
 namespace ellipsis {
 
+// Estimators by their render.method names (render/estimator.h). Path tracing is the bench's
+// baseline: the unbiased estimator every other one is compared against at equal time (first in
+// the default method list, the denominator of every MSE ratio). The default reference is the
+// estimator that converges fastest on the bench scenes.
+inline const std::string kBaselineMethod = "pathtrace";
+inline const std::string kDefaultReferenceMethod = "ellipsoidal";
+
 enum class BudgetKind { Samples, Seconds };
 
 struct BenchLadder {
-  RenderMethod method = RenderMethod::Pathtrace;
+  std::string method = kBaselineMethod;
   std::vector<long long> samples;    // render.samples per run, strictly increasing
   std::vector<double> time_budgets;  // render.time_budget per run (s), strictly increasing
   long long pass_samples = 1;        // render.samples of each pass of a time-budget run
@@ -33,7 +40,7 @@ struct BenchLadder {
 
 struct BenchSettings {
   std::vector<BenchLadder> ladders;  // one per method, in the order they are listed
-  RenderMethod reference_method = RenderMethod::Ellipsoidal;
+  std::string reference_method = kDefaultReferenceMethod;
   long long reference_samples = 0;  // total over both halves; 0 = 8 x that method's top rung
   int repeats = 1;                  // independent seeds per rung (errors are RMS over them)
   std::filesystem::path cache_dir;  // empty = default_reference_cache_dir()
@@ -79,7 +86,7 @@ double half_difference_error(const std::vector<float>& a, const std::vector<floa
 // ---- the reference ---------------------------------------------------------------------
 
 struct BenchReference {
-  RenderMethod method = RenderMethod::Ellipsoidal;
+  std::string method = kDefaultReferenceMethod;
   long long samples = 0;       // total over both halves
   double rel_l2_error = 0;     // its own estimated relative L2 error (half_difference_error)
   double seconds = 0;          // render seconds when it was computed
@@ -97,7 +104,7 @@ struct BenchReference {
 // The resolved config with everything that does not change the expected transient normalised
 // (seed, samples, time budget, output, ground truth, previews), plus the reference's method and
 // budget, and the bytes of every mesh file: what the cache key hashes.
-std::string reference_identity(const RenderConfig& render, RenderMethod method, long long samples);
+std::string reference_identity(const RenderConfig& render, const std::string& method, long long samples);
 std::string hash_hex(const std::string& text);  // 64-bit FNV-1a, 16 hex digits
 
 // $ELLIPSIS_BENCH_CACHE, else $XDG_CACHE_HOME/ellipsis/bench_ref, else ~/.cache/ellipsis/bench_ref.
@@ -106,14 +113,14 @@ std::filesystem::path default_reference_cache_dir();
 using BenchLog = std::function<void(const std::string&)>;
 
 // Loads the reference from `cache_dir` (when not empty) or renders and stores it there.
-BenchReference get_reference(const RenderConfig& render, RenderMethod method, long long samples,
+BenchReference get_reference(const RenderConfig& render, const std::string& method, long long samples,
                              const std::filesystem::path& cache_dir, int threads,
                              const BenchLog& log = {});
 
 // ---- the ladder ------------------------------------------------------------------------
 
 struct BenchRun {
-  RenderMethod method = RenderMethod::Pathtrace;
+  std::string method = kBaselineMethod;
   BudgetKind kind = BudgetKind::Samples;
   double budget = 0;         // samples, or seconds of time budget
   double seconds = 0;        // mean render seconds over repeats
@@ -165,14 +172,14 @@ BenchReport run_speed_bench(const BenchConfig& config, const BenchOptions& optio
 // Time at which the error of a method falls to `target`, interpolated linearly in log-log
 // between the first two consecutive runs (sorted by seconds) that bracket it. nullopt if no
 // run reaches it; the first run's time if the first run is already below.
-std::optional<double> time_to_error(const std::vector<BenchRun>& runs, RenderMethod method,
+std::optional<double> time_to_error(const std::vector<BenchRun>& runs, const std::string& method,
                                     double target);
 
 // Least-squares power law log e = a + b log t over a method's runs; {a, b}.
-std::pair<double, double> power_law_fit(const std::vector<BenchRun>& runs, RenderMethod method);
+std::pair<double, double> power_law_fit(const std::vector<BenchRun>& runs, const std::string& method);
 
 // Error of a method at time t, interpolated in log-log between its runs; nullopt outside them.
-std::optional<double> error_at_time(const std::vector<BenchRun>& runs, RenderMethod method,
+std::optional<double> error_at_time(const std::vector<BenchRun>& runs, const std::string& method,
                                     double seconds);
 
 // ---- outputs ---------------------------------------------------------------------------

@@ -98,5 +98,8 @@ struct EstimatorRegistrar {
 // The estimator registered as `name`; InputError listing the registered names otherwise.
 std::unique_ptr<Estimator> make_estimator(const std::string& name, const EstimatorInputs& in);
 std::vector<std::string> estimator_names();
+// ConfigError at render.method's location when no estimator registered that name; the render
+// calls it before building anything.
+void require_estimator(const RenderSettings& render);
 
 }  // namespace ellipsis

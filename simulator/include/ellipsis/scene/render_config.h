@@ -64,10 +64,12 @@ struct TimeConfig {
   bool include_device_legs = false;
 };
 
-enum class RenderMethod { Ellipsoidal, Pathtrace };
-
 struct RenderSettings {
-  RenderMethod method = RenderMethod::Ellipsoidal;
+  // The name an estimator registered itself under (render/estimator.h); the render checks it
+  // against the registry, naming this key's location (the scene room does not know the
+  // estimators, which sit above it).
+  std::string method = "ellipsoidal";
+  SourceLocation method_location;
   long long samples = 64;
   double time_budget = 0.0;  // seconds; > 0: progressive until spent
   unsigned long long seed = 0;
@@ -110,7 +112,6 @@ struct RenderConfig {
 };
 
 const char* to_string(ShapeKind kind);
-const char* to_string(RenderMethod method);
 const char* to_string(CapturePairing mode);
 
 // Parses and validates a whole config; ConfigError with file:line:column on any problem.
