@@ -50,8 +50,11 @@ const std::string kHeader =
     "property float z\nelement face 1\nproperty list uchar int vertex_indices\n";
 
 TEST(MeshFuzzRegression, PlyWithoutEndHeaderIsRefused) {
-  // The fuzzer's reproducer: "end_header" mistyped as "end_deader".
-  expect_quick_refusal(kData / "mesh_no_end_header.ply", "no end_header line");
+  // The fuzzer's reproducer: "end_header" mistyped as "end_deader" (and a "property" line cut
+  // to "proper"): its first line that is no header keyword is refused.
+  expect_quick_refusal(kData / "mesh_no_end_header.ply", "unknown PLY header line 'proper'");
+  // A header of valid lines that the file ends in.
+  expect_quick_refusal(scratch("no_end.ply", kHeader), "no end_header line");
 }
 
 TEST(MeshFuzzRegression, PlyClaimingMoreRecordsThanTheFileHoldsIsRefused) {
@@ -70,6 +73,15 @@ TEST(MeshFuzzRegression, PlyWithMalformedPropertyIsRefused) {
   std::string bad_type = kHeader + "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
   bad_type.replace(bad_type.find("float y"), 7, "quux y");
   expect_quick_refusal(scratch("type.ply", bad_type), "malformed PLY property line");
+}
+
+TEST(MeshFuzzRegression, PlyWithUnknownHeaderLineOrFaceWithoutIndicesIsRefused) {
+  // The fuzzer's reproducer: "property" mistyped as "proeprty" and a face count of "-"; Assimp
+  // read the face with no indices and its triangulation aborted the program (exit 134).
+  expect_quick_refusal(kData / "mesh_misspelt_property.ply", "unknown PLY header line 'proeprty");
+  // The same body under a correct header: the face check refuses it before the triangulation.
+  const std::string no_indices = kHeader + "end_header\n0 0 0\n1 0 0\n0 1 0\n- 0 1 2\n";
+  expect_quick_refusal(scratch("no_indices.ply", no_indices), "face 0 has no vertex indices");
 }
 
 TEST(MeshFuzzRegression, WellFormedPlyStillLoads) {

@@ -136,6 +136,9 @@ void check_ply_header(const std::filesystem::path& path, const SourceLocation& b
       ++elements.back().properties;
     } else if (word == "end_header") {
       ended = true;
+    } else if (word != "format" && word != "comment" && word != "obj_info" && !word.empty()) {
+      // The header has these keywords only; Assimp skips others and then misreads the body.
+      fail("unknown PLY header line '" + line + "'");
     }
   }
   if (!ended) fail("PLY header has no end_header line");
@@ -152,6 +155,22 @@ void check_ply_header(const std::filesystem::path& path, const SourceLocation& b
   }
 }
 
+// Every face has indices, each naming a vertex of its mesh.
+void check_faces(const aiScene& scene, const std::filesystem::path& path, const SourceLocation& by) {
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    const aiMesh& am = *scene.mMeshes[m];
+    for (unsigned f = 0; f < am.mNumFaces; ++f) {
+      const aiFace& face = am.mFaces[f];
+      if (face.mNumIndices == 0 || !face.mIndices)
+        mesh_error(path, by, fmt::format("cannot read mesh: face {} has no vertex indices", f));
+      for (unsigned k = 0; k < face.mNumIndices; ++k)
+        if (face.mIndices[k] >= am.mNumVertices)
+          mesh_error(path, by,
+                     fmt::format("face {} has index {} out of range", f, face.mIndices[k]));
+    }
+  }
+}
+
 }  // namespace
 
 TriangleMesh load_mesh(const std::filesystem::path& path, const SourceLocation& requested_by) {
@@ -165,9 +184,16 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const SourceLocation& 
   if (ext == ".ply") check_ply_header(path, requested_by);
 
   Assimp::Importer importer;
-  // Triangulate polygons; keep vertices as they are (no welding, no degenerate removal: we count
-  // and drop zero-area triangles ourselves, with a warning).
-  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate);
+  // Read without post-processing, check the faces, then triangulate polygons; vertices stay as
+  // they are (no welding, no degenerate removal: we count and drop zero-area triangles
+  // ourselves, with a warning). The check comes first because a body Assimp's parser misread
+  // (a PLY face count of "-" gives a face with no indices) stops the program on an assertion
+  // inside its triangulation.
+  const aiScene* read = importer.ReadFile(path.string(), 0);
+  if (!read || !read->mRootNode)
+    mesh_error(path, requested_by, fmt::format("cannot read mesh: {}", importer.GetErrorString()));
+  check_faces(*read, path, requested_by);
+  const aiScene* scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
   if (!scene || !scene->mRootNode)
     mesh_error(path, requested_by, fmt::format("cannot read mesh: {}", importer.GetErrorString()));
 
