@@ -234,7 +234,6 @@ int jobs_of(const std::string& log, const std::string& rule) {
 TEST(DatasetWorkflow, SnakemakeGeneratesValidatesResumesAndRegenerates) {
   if (std::system("command -v snakemake > /dev/null 2>&1") != 0)
     GTEST_SKIP() << "snakemake is not on PATH (Debian package `snakemake`): workflow not tested";
-  const auto t0 = std::chrono::steady_clock::now();
   Workflow w;
   w.dir = fresh_dir("workflow");
   w.ds = write_dataset(w.dir, 8, 23);
@@ -306,9 +305,8 @@ TEST(DatasetWorkflow, SnakemakeGeneratesValidatesResumesAndRegenerates) {
   EXPECT_EQ(jobs_of(healed, "render"), 1) << healed;
   EXPECT_TRUE(fs::exists(out / "captures" / "scene_00001.h5"));
 
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(seconds, 50.0);
+  // No wall-time bound here: it failed under load; the workflow's cost is the renders', which
+  // `ellipsis bench` measures.
   fs::remove_all(w.dir);
 }
 
