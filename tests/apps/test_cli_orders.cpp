@@ -9,6 +9,7 @@
 #include <set>
 
 #include "apps/cli_runner.h"
+#include "apps/h5_keys.h"
 #include "ellipsis/io/capture_file.h"
 #include "ellipsis/io/scene_info.h"
 
@@ -20,20 +21,7 @@ using test::run_ellipsis;
 
 fs::path fresh_dir(const std::string& name) { return test::fresh_temp_dir("ellipsis_cli_" + name); }
 
-std::set<std::string> root_keys(const fs::path& p) {
-  std::set<std::string> keys;
-  const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) return keys;
-  H5Literate(
-      f, H5_INDEX_NAME, H5_ITER_INC, nullptr,
-      [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
-        static_cast<std::set<std::string>*>(out)->insert(name);
-        return 0;
-      },
-      &keys);
-  H5Fclose(f);
-  return keys;
-}
+using test::root_keys;
 
 const char* kCorner =
     "scene: {objects: [{shape: quad, size: [0.5, 0.5], position: [0, 0, 0.6]},"

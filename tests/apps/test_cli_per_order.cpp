@@ -13,6 +13,7 @@
 #include <set>
 
 #include "apps/cli_runner.h"
+#include "apps/h5_keys.h"
 #include "ellipsis/io/capture_file.h"
 #include "ellipsis/io/scene_info.h"
 
@@ -30,20 +31,7 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
-std::set<std::string> root_keys(const fs::path& p) {
-  std::set<std::string> keys;
-  const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) return keys;
-  H5Literate(
-      f, H5_INDEX_NAME, H5_ITER_INC, nullptr,
-      [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
-        static_cast<std::set<std::string>*>(out)->insert(name);
-        return 0;
-      },
-      &keys);
-  H5Fclose(f);
-  return keys;
-}
+using test::root_keys;
 
 // The Zaragoza file's `data` as stored (C order as h5py sees it) and its shape.
 std::vector<float> zaragoza_data(const fs::path& path, std::vector<hsize_t>& dims) {
