@@ -111,12 +111,54 @@ TEST(Bvh, QueryEqualsBruteForceOnRandomScenes) {
   }
 }
 
+// A window holding the root's whole range takes the linear leaf scan, any other the traversal:
+// both report leaf order (ascending slot), so the two paths agree on order as well as on the set.
+TEST(Bvh, WholeWindowScanAndTraversalReportLeafOrder) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto tris = random_scene(rng, 5000, 0);
+  const PathLengthBvh bvh(tris);
+  std::vector<uint32_t> slot_of(bvh.size());
+  for (uint32_t s = 0; s < bvh.size(); ++s) slot_of[bvh.order()[s]] = s;
+  PathLengthQuery query(bvh);
+  std::vector<uint32_t> ids, want;
+  std::vector<PathLengthRange> ranges;
+  for (int p = 0; p < 6; ++p) {
+    const Vec3 f1(2 * u(rng) - 1, 2 * u(rng) - 1, 0.0);
+    const Vec3 f2 = p % 2 == 0 ? f1 : Vec3(2 * u(rng) - 1, 2 * u(rng) - 1, 0.0);
+    query.set_foci(f1, f2);
+    const PathLengthRange root = path_length_bounds_fast(f1, f2, bvh.bounds());
+    // Whole window (scan), then windows cutting the scene (traversal).
+    const std::pair<double, double> windows[] = {{root.min - 1e-3, root.max + 1e-3},
+                                                 {root.min, 0.5 * (root.min + root.max)},
+                                                 {0.5 * (root.min + root.max), root.max + 1.0}};
+    for (const auto& [t0, t1] : windows) {
+      query.query_slots(t0, t1, &ids, &ranges, [](uint32_t) { return true; });
+      for (std::size_t i = 1; i < ids.size(); ++i) ASSERT_LT(slot_of[ids[i - 1]], slot_of[ids[i]]);
+      brute_force_path_length_query(tris, f1, f2, t0, t1, query.margin(), &want);
+      std::sort(ids.begin(), ids.end());
+      ASSERT_EQ(ids, want) << "p " << p << " window [" << t0 << ", " << t1 << "]";
+    }
+    // The slot filter sees slots: keeping the even slots keeps exactly their triangles.
+    query.query_slots(root.min - 1e-3, root.max + 1e-3, &ids, &ranges,
+                      [](uint32_t slot) { return slot % 2 == 0; });
+    for (const uint32_t id : ids) ASSERT_EQ(slot_of[id] % 2, 0u);
+    std::size_t even_with_range = 0;
+    for (uint32_t s = 0; s < bvh.size(); s += 2)
+      even_with_range +=
+          query.triangle_range(bvh.order()[s])
+              .meets(root.min - 1e-3 - query.margin(), root.max + 1e-3 + query.margin());
+    ASSERT_EQ(ids.size(), even_with_range);
+  }
+}
+
 TEST(Bvh, IndexedMeshAndCacheAcrossFociSwitches) {
   std::vector<Vec3> v;
   std::vector<std::array<uint32_t, 3>> idx;
   constexpr int kN = 40;  // a 40 x 40 grid mesh of a tilted quad
   for (int j = 0; j <= kN; ++j)
-    for (int i = 0; i <= kN; ++i) v.emplace_back(-0.5 + double(i) / kN, -0.5 + double(j) / kN, 0.8 + 0.3 * i / kN);
+    for (int i = 0; i <= kN; ++i)
+      v.emplace_back(-0.5 + double(i) / kN, -0.5 + double(j) / kN, 0.8 + 0.3 * i / kN);
   for (int j = 0; j < kN; ++j)
     for (int i = 0; i < kN; ++i) {
       const uint32_t a = j * (kN + 1) + i;

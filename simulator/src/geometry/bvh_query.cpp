@@ -64,32 +64,12 @@ void PathLengthQuery::query(double tau0, double tau1, std::vector<uint32_t>* ids
 void PathLengthQuery::query(double tau0, double tau1, std::vector<uint32_t>* ids,
                             std::vector<PathLengthRange>* ranges,
                             const std::function<bool(uint32_t)>& accept) {
-  ids->clear();
-  ranges->clear();
-  const auto& nodes = m_bvh->nodes();
-  if (nodes.empty() || m_epoch == 0) return;
-  const double lo = tau0 - m_margin, hi = tau1 + m_margin;
-  m_stack.clear();
-  m_stack.push_back(0);
-  while (!m_stack.empty()) {
-    const uint32_t ni = m_stack.back();
-    m_stack.pop_back();
-    if (!node_bounds(ni).meets(lo, hi)) continue;
-    const auto& node = nodes[ni];
-    if (node.count == 0) {
-      m_stack.push_back(node.offset);
-      m_stack.push_back(ni + 1);
-      continue;
-    }
-    for (uint32_t s = node.offset; s < node.offset + node.count; ++s) {
-      const uint32_t id = m_bvh->order()[s];
-      if (accept && !accept(id)) continue;
-      const PathLengthRange r = slot_range(s);
-      if (!r.meets(lo, hi)) continue;
-      ids->push_back(id);
-      ranges->push_back(r);
-    }
+  if (!accept) {
+    query_slots(tau0, tau1, ids, ranges, [](uint32_t) { return true; });
+    return;
   }
+  const std::vector<uint32_t>& order = m_bvh->order();
+  query_slots(tau0, tau1, ids, ranges, [&](uint32_t slot) { return accept(order[slot]); });
 }
 
 void brute_force_path_length_query(std::span<const Triangle> triangles, const Vec3& f1,

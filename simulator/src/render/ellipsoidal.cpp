@@ -136,12 +136,7 @@ class EllipsoidalEstimator final : public Estimator {
     // The opaque rule holds for the whole plane: l and s on opposite sides, no contribution
     // (about half a closed mesh). Tested in the query, before the exact range: the candidates
     // and their order are the same as when such triangles got importance 0.
-    const auto same_side = [&](std::uint32_t id) {
-      const Vec3& n = m_normal[id];
-      const Vec3& p0 = m_bvh.triangle(id).p0;
-      return n.dot(l.p - p0) * n.dot(s.p - p0) > 0.0;
-    };
-    const std::size_t nt = conn.query(l.p, s.p, t0, dt, k0, k1, same_side);
+    const std::size_t nt = conn.query(l.p, s.p, t0, dt, k0, k1, /*same_side_only=*/true);
     for (std::size_t i = 0; i < nt; ++i) {
       const std::uint32_t id = conn.triangle(i);
       const double ws = m_sensor_guide.weight(si, id);

@@ -53,6 +53,9 @@ ConnectionMesh::ConnectionMesh(const PathLengthBvh& b) : bvh(b) {
     edge_length2.push_back(
         {(t.p1 - t.p0).squaredNorm(), (t.p2 - t.p1).squaredNorm(), (t.p0 - t.p2).squaredNorm()});
   }
+  slot_normal.reserve(n);
+  for (std::size_t s = 0; s < n; ++s)
+    slot_normal.push_back(bvh.slot_triangle(std::uint32_t(s)).normal());
 }
 
 // The "tent" model of how a small triangle's area is distributed over path length: for a
@@ -85,8 +88,7 @@ EllipsoidalConnection::EllipsoidalConnection(const ConnectionMesh& mesh)
     : m_mesh(mesh), m_query(mesh.bvh) {}
 
 std::size_t EllipsoidalConnection::query(const Vec3& f1, const Vec3& f2, double t0, double dt,
-                                         int k0, int k1,
-                                         const std::function<bool(std::uint32_t)>& accept) {
+                                         int k0, int k1, bool same_side_only) {
   m_foci = Foci(f1, f2);
   m_t0 = t0;
   m_dt = dt;
@@ -100,7 +102,16 @@ std::size_t EllipsoidalConnection::query(const Vec3& f1, const Vec3& f2, double 
     return 0;
   }
   m_query.set_foci(f1, f2);
-  m_query.query(std::max(0.0, t0 + k0 * dt), t0 + (k1 + 1) * dt, &m_ids, &m_ranges, accept);
+  const double tau0 = std::max(0.0, t0 + k0 * dt), tau1 = t0 + (k1 + 1) * dt;
+  if (same_side_only) {
+    m_query.query_slots(tau0, tau1, &m_ids, &m_ranges, [&](std::uint32_t slot) {
+      const Vec3& n = m_mesh.slot_normal[slot];
+      const Vec3& p0 = m_mesh.bvh.slot_triangle(slot).p0;
+      return n.dot(f1 - p0) * n.dot(f2 - p0) > 0.0;
+    });
+  } else {
+    m_query.query_slots(tau0, tau1, &m_ids, &m_ranges, [](std::uint32_t) { return true; });
+  }
   m_tri.assign(m_ids.size(), TriangleState{});
   const double inv_dt = 1.0 / dt;
   for (std::size_t i = 0; i < m_ids.size(); ++i) {
@@ -189,7 +200,7 @@ void EllipsoidalConnection::build() {
         share = mass + kOverlapFloor * share;
       }
       const double w = len > 0.0 ? ts.importance * share : 0.0;
-      m_cands[m_fill[std::size_t(k - m_k0)]++] = {std::uint32_t(i), lo, len, w, 0.0, t_lo, mass};
+      m_cands[m_fill[std::size_t(k - m_k0)]++] = {std::uint32_t(i), w, 0.0};
       m_bin_weight[std::size_t(k - m_k0)] += w;
     }
   }
@@ -228,11 +239,27 @@ const SectionSetup& EllipsoidalConnection::setup_of(std::size_t i) {
   return m_setups[std::size_t(ts.setup)];
 }
 
-double EllipsoidalConnection::pdf_tau(const Candidate& c, double tau) const {
-  const TriangleState& ts = m_tri[c.index];
+// The same numbers build() computed for this candidate's weight (same expressions, so the same
+// bits): the candidates store only what every one of them needs.
+EllipsoidalConnection::Overlap EllipsoidalConnection::overlap(std::size_t i, int k) const {
+  const TriangleState& ts = m_tri[i];
+  const PathLengthRange& r = m_ranges[i];
+  const double tau0 = std::max(0.0, m_t0 + k * m_dt), tau1 = m_t0 + (k + 1) * m_dt;
+  Overlap o;
+  o.lo = std::max(tau0, r.min);
+  const double hi = std::min(tau1, r.max);
+  o.len = std::max(0.0, hi - o.lo);
+  if (ts.use_tent) {
+    o.tent_lo = ts.tent.cdf(o.lo);
+    o.tent_mass = ts.tent.cdf(hi) - o.tent_lo;
+  }
+  return o;
+}
+
+double EllipsoidalConnection::pdf_tau(const TriangleState& ts, const Overlap& o, double tau) const {
   // Uniform share of the tau density: the triangle's, or all of it without a tent mass.
-  const double beta = c.tent_mass > 0.0 ? ts.beta : 1.0;
-  return beta / c.len + (beta < 1.0 ? (1.0 - beta) * ts.tent.pdf(tau) / c.tent_mass : 0.0);
+  const double beta = o.tent_mass > 0.0 ? ts.beta : 1.0;
+  return beta / o.len + (beta < 1.0 ? (1.0 - beta) * ts.tent.pdf(tau) / o.tent_mass : 0.0);
 }
 
 bool EllipsoidalConnection::sample(int k, double u, double u_arc, ConnectionSample* out) {
@@ -244,18 +271,19 @@ bool EllipsoidalConnection::sample(int k, double u, double u_arc, ConnectionSamp
                     m_cands.begin());
   const Candidate& c = m_cands[j];
   const TriangleState& ts = m_tri[c.index];
+  const Overlap o = overlap(c.index, k);
   const double c_lo = j > c0 ? m_cands[j - 1].cdf : 0.0;
   const double v = std::clamp((u - c_lo) / c.p, 0.0, 1.0);
-  const double beta = c.tent_mass > 0.0 ? ts.beta : 1.0;
+  const double beta = o.tent_mass > 0.0 ? ts.beta : 1.0;
   // tau from the mixture beta * uniform + (1 - beta) * tent, restricted to the overlap.
   double tau;
   if (v < beta) {
-    tau = c.lo + (v / beta) * c.len;
+    tau = o.lo + (v / beta) * o.len;
   } else {
     const double w = (v - beta) / (1.0 - beta);
-    tau = std::clamp(ts.tent.inverse(c.tent_lo + w * c.tent_mass), c.lo, c.lo + c.len);
+    tau = std::clamp(ts.tent.inverse(o.tent_lo + w * o.tent_mass), o.lo, o.lo + o.len);
   }
-  const double ptau = pdf_tau(c, tau);
+  const double ptau = pdf_tau(ts, o, tau);
   if (!(ptau > 0.0)) return false;
   EllipseSection sec;
   if (!compute_section(setup_of(c.index), tau, &sec)) return false;
@@ -274,7 +302,8 @@ double EllipsoidalConnection::pdf(int k, std::uint32_t id, const Vec3& x) {
     const Candidate& c = m_cands[j];
     if (m_ids[c.index] != id || !(c.p > 0.0)) continue;
     const double tau = m_foci.path_length(x);
-    if (tau < c.lo || tau > c.lo + c.len) return 0.0;
+    const Overlap o = overlap(c.index, k);
+    if (tau < o.lo || tau > o.lo + o.len) return 0.0;
     EllipseSection sec;
     if (!compute_section(setup_of(c.index), tau, &sec)) return 0.0;
     // x's eccentric angle on the section, and whether the clipped arcs hold it.
@@ -285,7 +314,7 @@ double EllipsoidalConnection::pdf(int k, std::uint32_t id, const Vec3& x) {
       inside |= ArcSet::wrap(phi - sec.arcs.arcs[a].start) <= sec.arcs.arcs[a].length;
     const double m = sec.measure(phi);
     if (!inside || !(m > 0.0)) return 0.0;
-    return c.p * pdf_tau(c, tau) / (sec.total_angle() * m);
+    return c.p * pdf_tau(m_tri[c.index], o, tau) / (sec.total_angle() * m);
   }
   return 0.0;
 }

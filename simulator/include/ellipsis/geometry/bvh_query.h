@@ -43,6 +43,13 @@ class PathLengthQuery {
   // exact range is computed (a caller that knows a triangle cannot matter saves its range).
   void query(double tau0, double tau1, std::vector<uint32_t>* ids,
              std::vector<PathLengthRange>* ranges, const std::function<bool(uint32_t)>& accept);
+  // The same with the filter on leaf slots, `accept_slot(slot)` (inlined: the hot path of the
+  // ellipsoidal estimator, whose per-slot data lie in leaf order). When the window holds the
+  // root's whole range every node meets it: the leaves are then scanned in order without node
+  // tests (the depth-first order visits them in that order too, so the output is the same).
+  template <class AcceptSlot>
+  void query_slots(double tau0, double tau1, std::vector<uint32_t>* ids,
+                   std::vector<PathLengthRange>* ranges, AcceptSlot&& accept_slot);
   // Exact range of triangle `id` (original id) for the current foci.
   PathLengthRange triangle_range(uint32_t id) const;
 
@@ -62,6 +69,44 @@ class PathLengthQuery {
   std::vector<uint32_t> m_stack;
   std::vector<PathLengthRange> m_ranges_out;  // scratch for the sorted query
 };
+
+template <class AcceptSlot>
+void PathLengthQuery::query_slots(double tau0, double tau1, std::vector<uint32_t>* ids,
+                                  std::vector<PathLengthRange>* ranges, AcceptSlot&& accept_slot) {
+  ids->clear();
+  ranges->clear();
+  const auto& nodes = m_bvh->nodes();
+  if (nodes.empty() || m_epoch == 0) return;
+  const double lo = tau0 - m_margin, hi = tau1 + m_margin;
+  const auto visit_leaf_slots = [&](uint32_t begin, uint32_t end) {
+    for (uint32_t s = begin; s < end; ++s) {
+      if (!accept_slot(s)) continue;
+      const PathLengthRange r = slot_range(s);
+      if (!r.meets(lo, hi)) continue;
+      ids->push_back(m_bvh->order()[s]);
+      ranges->push_back(r);
+    }
+  };
+  const PathLengthRange root = node_bounds(0);
+  if (root.min >= lo && root.max <= hi) {
+    visit_leaf_slots(0, uint32_t(m_bvh->size()));
+    return;
+  }
+  m_stack.clear();
+  m_stack.push_back(0);
+  while (!m_stack.empty()) {
+    const uint32_t ni = m_stack.back();
+    m_stack.pop_back();
+    if (!node_bounds(ni).meets(lo, hi)) continue;
+    const auto& node = nodes[ni];
+    if (node.count == 0) {
+      m_stack.push_back(node.offset);
+      m_stack.push_back(ni + 1);
+      continue;
+    }
+    visit_leaf_slots(node.offset, node.offset + node.count);
+  }
+}
 
 // The brute-force twin: the same predicate evaluated on every triangle.
 void brute_force_path_length_query(std::span<const Triangle> triangles, const Vec3& f1,

@@ -25,7 +25,6 @@
 
 #include <array>
 #include <cstdint>
-#include <functional>
 #include <vector>
 
 #include "ellipsis/geometry/bvh.h"
@@ -41,6 +40,7 @@ struct ConnectionMesh {
   const PathLengthBvh& bvh;
   std::vector<double> area, diameter;
   std::vector<std::array<double, 3>> edge_length2;  // |p1-p0|^2, |p2-p1|^2, |p0-p2|^2
+  std::vector<Vec3> slot_normal;                    // unit normals in the BVH's leaf order
 };
 
 struct ConnectionSample {
@@ -57,10 +57,11 @@ class EllipsoidalConnection {
   // Step 1: binds the foci and the bins k0..k1 of width dt, bin k = [t0 + k dt, t0 + (k+1) dt)
   // clipped at tau >= 0. Returns the number of triangles that can reach the window; the caller
   // then sets each one's importance (default 0: never chosen).
-  // With `accept`, only the triangles it keeps (original ids) are considered, tested before
-  // their exact range: for triangles the caller would give importance 0 anyway.
+  // With same_side_only, only the triangles with f1 and f2 strictly on one side of their plane
+  // are considered (tested before their exact range): under the opaque rule the others carry
+  // no path f1 -> x -> f2 at all.
   std::size_t query(const Vec3& f1, const Vec3& f2, double t0, double dt, int k0, int k1,
-                    const std::function<bool(std::uint32_t)>& accept = {});
+                    bool same_side_only = false);
   std::uint32_t triangle(std::size_t i) const { return m_ids[i]; }
   const PathLengthRange& range(std::size_t i) const { return m_ranges[i]; }
   // importance >= 0 (0: the triangle cannot contribute, e.g. the opaque rule); fine_model false
@@ -91,12 +92,17 @@ class EllipsoidalConnection {
     double pdf(double t) const;
     double inverse(double u) const;
   };
+  // A triangle in one bin. Kept small (the build writes one per triangle and bin it spans,
+  // ~10^4 per scan point on the bunny): what only the chosen one needs is recomputed on pick.
   struct Candidate {
-    std::uint32_t index;        // into m_ids
-    double lo, len;             // part of the bin inside the triangle's path-length range
-    double p;                   // pick weight, then its probability in the bin
-    double cdf;                 // cumulative probability up to and including it
-    double tent_lo, tent_mass;  // tent CDF at lo, and its mass over [lo, lo + len]
+    std::uint32_t index;  // into m_ids
+    double p;             // pick weight, then its probability in the bin
+    double cdf;           // cumulative probability up to and including it
+  };
+  // The part of bin k inside candidate i's path-length range, and its tent mass there.
+  struct Overlap {
+    double lo = 0, len = 0;             // [lo, lo + len]
+    double tent_lo = 0, tent_mass = 0;  // tent CDF at lo, and its mass over the overlap
   };
   struct TriangleState {
     Tent tent;
@@ -108,8 +114,9 @@ class EllipsoidalConnection {
   };
 
   void model_tau(std::size_t i);
+  Overlap overlap(std::size_t i, int k) const;
   const SectionSetup& setup_of(std::size_t i);
-  double pdf_tau(const Candidate& c, double tau) const;
+  double pdf_tau(const TriangleState& ts, const Overlap& o, double tau) const;
   std::uint32_t bin_begin(int k) const { return m_bin_cands[std::size_t(k - m_k0)]; }
   std::uint32_t bin_end(int k) const { return m_bin_cands[std::size_t(k - m_k0) + 1]; }
 
