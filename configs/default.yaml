@@ -27,7 +27,7 @@ time:
   include_device_legs: false
 render:
   method: ellipsoidal     # ellipsoidal path connections (README "Rendering methods")
-  samples: 8              # per scan point and bin, on average (allocation: proportional)
+  samples: 8              # per scan point and bin, on average (allocation: deviation)
   time_budget: 0
   seed: 0
   visibility: true

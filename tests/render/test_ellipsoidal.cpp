@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -17,12 +18,12 @@
 namespace ellipsis {
 namespace {
 
-using test::V3;
 using test::BinStats;
 using test::compare;
 using test::expect_same_mean;
 using test::parse;
 using test::replicate;
+using test::V3;
 
 std::string quad_scene(const V3& p, const std::array<double, 3>& rot, double w, double h,
                        double albedo, const std::string& time, long long samples) {
@@ -153,37 +154,61 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideKeepTheMean) {
   }
 }
 
+// The seed-pair error of a whole capture: relative L2 (||A - B|| / sqrt 2 / ||mean||) and the
+// tail, the 99.9th percentile of |A - B| / sqrt 2 / mean over the bins with >= 1 % of the peak.
+struct SeedPairError {
+  double rel_l2, p999;
+};
+
+SeedPairError seed_pair_error(const RenderConfig& base) {
+  RenderConfig c = base;
+  c.render.seed = 1;
+  const auto a = render(c, {}).capture.H;
+  c.render.seed = 2;
+  const auto b = render(c, {}).capture.H;
+  double d2 = 0, m2 = 0, peak = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    d2 += double(a[i] - b[i]) * (a[i] - b[i]);
+    m2 += 0.25 * double(a[i] + b[i]) * (a[i] + b[i]);
+    peak = std::max(peak, 0.5 * (double(a[i]) + b[i]));
+  }
+  std::vector<double> rel;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double m = 0.5 * (double(a[i]) + b[i]);
+    if (m >= 0.01 * peak) rel.push_back(std::abs(double(a[i]) - b[i]) / std::sqrt(2.0) / m);
+  }
+  std::sort(rel.begin(), rel.end());
+  const double p999 = rel.empty() ? 0.0 : rel[std::size_t(0.999 * double(rel.size() - 1))];
+  return {std::sqrt(d2 / 2 / m2), p999};
+}
+
 TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
-  // Seed-pair relative L2 error of the whole capture, with and without each strategy, at equal
-  // samples, 16 x 16 scan, 5 mm bins. Measured: plain 6.3 %, guide 5.3 %, proportional 4.6 %,
-  // both 2.6 % (README has the full-size numbers).
-  auto error = [](const RenderConfig& base) {
-    RenderConfig c = base;
-    c.render.seed = 1;
-    const auto a = render(c, {}).capture.H;
-    c.render.seed = 2;
-    const auto b = render(c, {}).capture.H;
-    double d2 = 0, m2 = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      d2 += double(a[i] - b[i]) * (a[i] - b[i]);
-      m2 += 0.25 * double(a[i] + b[i]) * (a[i] + b[i]);
-    }
-    return std::sqrt(d2 / 2 / m2);
-  };
+  // Seed-pair errors of the whole capture, with and without each strategy, at equal samples,
+  // 16 x 16 scan, 5 mm bins. Measured (rel L2, tail): plain 6.3 %, guide 5.3 %, proportional
+  // 4.6 %; guide + proportional 2.4 %, 71 %; guide + deviation (the default) 2.5 %, 48 %
+  // (docs/bench.md has the full-size numbers).
   auto config = [](const std::string& keys) {
     return parse(low_res_bunny(16, "method: ellipsoidal, samples: 8" + keys, 320),
                  ELLIPSIS_SOURCE_DIR);
   };
-  const double plain = error(config(", allocation: uniform, guide_rays: 0"));
-  const double guide = error(config(", allocation: uniform"));
-  const double prop = error(config(", guide_rays: 0"));
-  const double both = error(config(""));
-  std::printf("seed-pair error: plain %.4f, guide %.4f, proportional %.4f, both %.4f\n", plain,
-              guide, prop, both);
-  EXPECT_LT(guide, 0.92 * plain);
-  EXPECT_LT(prop, 0.8 * plain);
-  EXPECT_LT(both, 0.9 * prop);
-  EXPECT_LT(both, 0.6 * plain);
+  const SeedPairError plain = seed_pair_error(config(", allocation: uniform, guide_rays: 0"));
+  const SeedPairError guide = seed_pair_error(config(", allocation: uniform"));
+  const SeedPairError prop = seed_pair_error(config(", guide_rays: 0"));
+  const SeedPairError both_prop = seed_pair_error(config(", allocation: proportional"));
+  const SeedPairError both = seed_pair_error(config(""));
+  std::printf(
+      "seed-pair rel L2 / tail: plain %.4f / %.3f, guide %.4f / %.3f, proportional %.4f / %.3f, "
+      "guide + proportional %.4f / %.3f, guide + deviation %.4f / %.3f\n",
+      plain.rel_l2, plain.p999, guide.rel_l2, guide.p999, prop.rel_l2, prop.p999, both_prop.rel_l2,
+      both_prop.p999, both.rel_l2, both.p999);
+  EXPECT_LT(guide.rel_l2, 0.92 * plain.rel_l2);
+  EXPECT_LT(prop.rel_l2, 0.8 * plain.rel_l2);
+  EXPECT_LT(both_prop.rel_l2, 0.9 * prop.rel_l2);
+  EXPECT_LT(both.rel_l2, 0.6 * plain.rel_l2);
+  // The deviation allocation moves samples into the partly occluded bins: a lighter tail at
+  // about the same rel L2.
+  EXPECT_LT(both.p999, 0.9 * both_prop.p999);
+  EXPECT_LT(both.rel_l2, 1.1 * both_prop.rel_l2);
 }
 
 TEST(EllipsoidalHardCases, PatchPlaneThroughTheScanPointsNormalLine) {

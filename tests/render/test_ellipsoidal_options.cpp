@@ -10,26 +10,39 @@
 namespace ellipsis {
 namespace {
 
-RenderConfig parse(const std::string& text) { return test::parse_config(text); }
-std::string config_error(const std::string& text) { return test::config_error_of(text); }
+RenderConfig parse(const std::string& text) {
+  return test::parse_config(text);
+}
+std::string config_error(const std::string& text) {
+  return test::config_error_of(text);
+}
 
 TEST(EllipsoidalOptions, SamplingKeys) {
   const RenderConfig d = parse("");
-  EXPECT_TRUE(ellipsoidal_options(d).proportional_allocation);
+  EXPECT_EQ(ellipsoidal_options(d).allocation, EllipsoidalOptions::Allocation::Deviation);
   EXPECT_EQ(ellipsoidal_options(d).guide_rays, 1500000);
   EXPECT_TRUE(ellipsoidal_options(d).visibility_shortcuts);
+  for (const auto& [name, value] :
+       {std::pair{"deviation", EllipsoidalOptions::Allocation::Deviation},
+        std::pair{"proportional", EllipsoidalOptions::Allocation::Proportional},
+        std::pair{"uniform", EllipsoidalOptions::Allocation::Uniform}}) {
+    const RenderConfig c = parse(std::string("render: {allocation: ") + name + "}\n");
+    EXPECT_EQ(ellipsoidal_options(c).allocation, value) << name;
+    EXPECT_EQ(ellipsoidal_options(parse(to_yaml(c))).allocation, value) << name;  // round trip
+  }
   const RenderConfig u =
       parse("render: {allocation: uniform, guide_rays: 0, visibility_shortcuts: false}\n");
-  EXPECT_FALSE(ellipsoidal_options(u).proportional_allocation);
+  EXPECT_EQ(ellipsoidal_options(u).allocation, EllipsoidalOptions::Allocation::Uniform);
   EXPECT_EQ(ellipsoidal_options(u).guide_rays, 0);
   EXPECT_FALSE(ellipsoidal_options(u).visibility_shortcuts);
   const RenderConfig back = parse(to_yaml(u));
-  EXPECT_FALSE(ellipsoidal_options(back).proportional_allocation);
+  EXPECT_EQ(ellipsoidal_options(back).allocation, EllipsoidalOptions::Allocation::Uniform);
   EXPECT_EQ(ellipsoidal_options(back).guide_rays, 0);
   EXPECT_FALSE(ellipsoidal_options(back).visibility_shortcuts);
   const std::string msg = config_error("render:\n  allocation: even\n");
   EXPECT_NE(msg.find("test.yaml:2:15"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("proportional"), std::string::npos) << msg;  // the choices are listed
+  EXPECT_NE(msg.find("deviation"), std::string::npos) << msg;  // the choices are listed
+  EXPECT_NE(msg.find("proportional"), std::string::npos) << msg;
   const std::string range = config_error("render: {guide_rays: -1}\n");
   EXPECT_NE(range.find("out of range"), std::string::npos) << range;
 }
@@ -37,7 +50,7 @@ TEST(EllipsoidalOptions, SamplingKeys) {
 // A config built in code (no parse) renders with the defaults.
 TEST(EllipsoidalOptions, DefaultsWithoutParsing) {
   const RenderConfig c;
-  EXPECT_TRUE(ellipsoidal_options(c).proportional_allocation);
+  EXPECT_EQ(ellipsoidal_options(c).allocation, EllipsoidalOptions::Allocation::Deviation);
   EXPECT_EQ(ellipsoidal_options(c).guide_rays, 1500000);
 }
 

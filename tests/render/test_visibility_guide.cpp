@@ -1,7 +1,9 @@
 // The visibility guide: anchor lattice stride from the ray budget, exact bits at anchors,
-// bilinear interpolation between them, the floor, large triangles left alone, and "no guide"
-// cases.
+// bilinear interpolation between them, near-visibility from the next anchors out, the floor,
+// large triangles left alone, and "no guide" cases.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "ellipsis/render/capture_geometry.h"
 #include "ellipsis/render/visibility_guide.h"
@@ -65,17 +67,30 @@ TEST(VisibilityGuide, ExactAtAnchorsAndBilinearBetween) {
     for (std::uint32_t f = 0; f < 4; ++f) EXPECT_EQ(large.weight(p, f), 1.0);
   // ...unless told they are points.
   const std::vector<double> points(4, 0.0);
-  const VisibilityGuide all(rays, s.geometry.sensors, s.centroids, points, 1e6);  // every point an anchor
+  const VisibilityGuide all(rays, s.geometry.sensors, s.centroids, points,
+                            1e6);  // every point an anchor
   ASSERT_EQ(all.stride(), 1);
-  for (std::size_t p = 0; p < s.geometry.sensors.size(); ++p)
+  // Every spot is an anchor: its own bit, or where hidden kNearVisible if an anchor of its
+  // 4 x 4 block (here spots x0 - 1 .. x0 + 2, x0 = the spot's interval) sees the centroid.
+  const auto seen = [&](long p, std::uint32_t f) {
+    return rays.visible(s.geometry.sensors.spots[std::size_t(p)].p, s.centroids[f]);
+  };
+  const long n = long(s.geometry.sensors.size());
+  for (long p = 0; p < n; ++p)
     for (std::uint32_t f = 0; f < 4; ++f) {
-      const bool vis = rays.visible(s.geometry.sensors.spots[p].p, s.centroids[f]);
-      EXPECT_EQ(all.weight(p, f), vis ? 1.0 : VisibilityGuide::kFloor) << p << " " << f;
+      const long x0 = std::min(p, n - 2);
+      bool near = false;
+      for (long q = std::max(0L, x0 - 1); q <= std::min(n - 1, x0 + 2); ++q) near |= seen(q, f);
+      const double want = seen(p, f) ? 1.0
+                          : near     ? VisibilityGuide::kNearVisible
+                                     : VisibilityGuide::kFloor;
+      EXPECT_EQ(all.weight(std::size_t(p), f), want) << p << " " << f;
     }
   // The front quad is seen from everywhere; the back quad's centroids are hidden from the
   // central scan point (x = 0) and seen from the outer ones (x = +-0.71).
   for (std::uint32_t f = 2; f < 4; ++f) EXPECT_EQ(all.weight(0, f), 1.0);
-  EXPECT_EQ(all.weight(4, 0), VisibilityGuide::kFloor);
+  EXPECT_FALSE(seen(4, 0));
+  EXPECT_EQ(all.weight(4, 0), VisibilityGuide::kNearVisible);  // seen from spots 3 and 5
   EXPECT_EQ(all.weight(0, 0), 1.0);
   // Stride 2: point 3 lies halfway between anchors 2 and 4, so its weight is their mean.
   const VisibilityGuide half(rays, s.geometry.sensors, s.centroids, points, 20);
@@ -83,7 +98,15 @@ TEST(VisibilityGuide, ExactAtAnchorsAndBilinearBetween) {
   for (std::uint32_t f = 0; f < 4; ++f) {
     const double b2 = rays.visible(s.geometry.sensors.spots[2].p, s.centroids[f]) ? 1 : 0;
     const double b4 = rays.visible(s.geometry.sensors.spots[4].p, s.centroids[f]) ? 1 : 0;
-    EXPECT_DOUBLE_EQ(half.weight(3, f), std::max(0.5 * (b2 + b4), VisibilityGuide::kFloor)) << f;
+    // The block of point 3 (interval [2, 4]) holds anchors 0, 2, 4, 6; 0.5 * (b2 + b4) is 0,
+    // 0.5 or 1, so near-visibility only lifts a 0.
+    bool near = false;
+    for (int q : {0, 2, 4, 6}) near |= seen(q, f);
+    const double bilinear = 0.5 * (b2 + b4);
+    const double want = bilinear > 0.0 ? bilinear
+                        : near         ? VisibilityGuide::kNearVisible
+                                       : VisibilityGuide::kFloor;
+    EXPECT_DOUBLE_EQ(half.weight(3, f), want) << f;
     EXPECT_EQ(half.weight(4, f), all.weight(4, f)) << f;
   }
 }

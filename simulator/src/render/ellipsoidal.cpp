@@ -11,13 +11,20 @@
 //   - importance of a triangle: its area x the integrand at its centroid (with floors, so it
 //     is > 0 wherever the contribution can be) x the visibility guide; 0 where l and s lie on
 //     opposite sides of its plane (the opaque rule makes the whole triangle contribute 0);
-//   - allocation (render.allocation: proportional, the default): a pair's samples x (its
-//     bins with signal) are split over those bins in proportion to their importance totals, at
-//     least one each (the error of a capture is dominated by its bright bins; a 2-4x lower MSE
-//     on the bunny at equal time);
+//   - allocation (render.allocation): a pair's samples x (its bins with signal) are split over
+//     those bins, at least one each. proportional: in proportion to their importance totals W
+//     (the error of a capture is dominated by its bright bins; a 2-4x lower MSE on the bunny
+//     than uniform at equal time). deviation (the default): in proportion to an estimate of
+//     each bin's standard deviation, W sqrt((1 - v) / v + kSampleRelVariance), with v the share
+//     of W the visibility guide expects unoccluded: a bin whose samples are partly occluded
+//     has a relative variance of about (1 - v) / v from visibility alone (Neyman allocation:
+//     n_k proportional to sigma_k minimises the sum of the bins' variances). On the bunny at
+//     8 and 32 samples: rel L2 3-7 % lower MSE, the 99.9th-percentile bin error 1.4-1.5 x
+//     lower than proportional (docs/bench.md);
 //   - the visibility guide (render.guide_rays, visibility_guide.h): rays from coarse lattices of
-//     laser and sensor spots to every triangle's centroid scale the importance, floored at 5 %,
-//     so hidden triangles are rarely picked (each sample's visibility is still its own rays).
+//     laser and sensor spots to every triangle's centroid scale the importance, floored at 5 %
+//     (50 % where a nearby anchor sees it), so hidden triangles are rarely picked (each sample's
+//     visibility is still its own rays).
 // Each estimate is unbiased for I_k; nothing is spent on bins outside the scene's range.
 //
 // Visibility shortcuts (exact, render.visibility still true): if all triangles lie in one
@@ -47,6 +54,13 @@ namespace ellipsis {
 namespace {
 
 enum class VisibilityMode { None, Rays, Coplanar, ConvexFacing };
+
+// The relative variance of one sample where nothing is occluded, in the deviation allocation:
+// above what the bunny's bright bins show (~0.01), because v is itself a coarse guess; 0.3 beat
+// 0.1 and 0.02 (which move too many samples into bins the guide wrongly thinks half hidden).
+constexpr double kSampleRelVariance = 0.3;
+// v is floored there: a bin the guide thinks all but hidden gets at most ~30 x its share.
+constexpr double kMinVisibleShare = 1e-3;
 
 // Latin-hypercube pairing of a bin's arc numbers, up to this many samples per bin (beyond,
 // plain uniform numbers, so the per-thread memory stays bounded).
@@ -86,7 +100,7 @@ class EllipsoidalEstimator final : public Estimator {
       m_centroid.push_back(t.centroid());
     }
     m_visibility = choose_visibility(config);
-    m_proportional = ellipsoidal_options(config).proportional_allocation;
+    m_allocation = ellipsoidal_options(config).allocation;
     // The guides are built from rays whenever occlusion is possible, also under the convex
     // shortcut, so the shortcuts change no random decision (tests compare them sample for
     // sample). A planar scene needs none: every centroid is visible, the weights would all be 1.
@@ -145,27 +159,27 @@ class EllipsoidalEstimator final : public Estimator {
       // Hidden from all four anchors of a grid: rarely picked (5 % weight) and its samples
       // mostly occluded, so the cheap uniform tau model will do (still p > 0: unbiased).
       const bool fine = ws > VisibilityGuide::kFloor && wl > VisibilityGuide::kFloor;
-      conn.set_importance(i, m_mesh.area[id] * proxy(id, l, s) * ws * wl, fine);
+      conn.set_importance(i, m_mesh.area[id] * proxy(id, l, s) * ws * wl, fine, ws * wl);
     }
     conn.build();
 
-    // Samples: `samples` per bin on average, allocated in proportion to each bin's importance
-    // total when render.allocation is proportional (every bin with signal keeps at least one
-    // sample, so each stays unbiased).
+    // Samples: `samples` per bin on average, allocated by render.allocation (every bin with
+    // signal keeps at least one sample, so each stays unbiased).
     int active = 0;
     double wtotal = 0.0;
     for (int k = k0; k <= k1; ++k) {
-      const double w = conn.bin_weight(k);
+      const double w = allocation_weight(conn, k);
       if (!(w > 0.0)) continue;
       ++active;
       wtotal += w;
     }
     if (active == 0) return;
-    const bool proportional = m_proportional && wtotal > 0.0 && samples > 1;
+    const bool proportional =
+        m_allocation != EllipsoidalOptions::Allocation::Uniform && wtotal > 0.0 && samples > 1;
     const double spare = double(samples - 1) * double(active);  // beyond one per active bin
     double carry = 0.0;
     for (int k = k0; k <= k1; ++k) {
-      const double w = conn.bin_weight(k);
+      const double w = allocation_weight(conn, k);
       if (!(w > 0.0)) continue;
       long long n = samples;
       if (proportional) {
@@ -177,6 +191,14 @@ class EllipsoidalEstimator final : public Estimator {
       }
       row[k] += double(samples) / double(n) * sample_bin(sc, k, l, s, one_leg, n, rng);
     }
+  }
+
+  // Bin k's share of the samples (render.allocation); > 0 exactly where bin k has candidates.
+  double allocation_weight(const EllipsoidalConnection& conn, int k) const {
+    const double w = conn.bin_weight(k);
+    if (m_allocation != EllipsoidalOptions::Allocation::Deviation || !(w > 0.0)) return w;
+    const double v = std::max(conn.bin_visible_share(k), kMinVisibleShare);
+    return w * std::sqrt((1.0 - v) / v + kSampleRelVariance);
   }
 
   double sample_bin(Scratch& sc, int k, const WallSpot& l, const WallSpot& s, bool one_leg,
@@ -250,7 +272,7 @@ class EllipsoidalEstimator final : public Estimator {
   ConnectionMesh m_mesh;
   mutable tbb::enumerable_thread_specific<Scratch> m_scratch;
   std::vector<Vec3> m_normal, m_centroid;
-  bool m_proportional = true;
+  EllipsoidalOptions::Allocation m_allocation = EllipsoidalOptions::Allocation::Deviation;
   VisibilityGuide m_sensor_guide, m_laser_guide;  // the laser guide only for l != s
   VisibilityMode m_visibility = VisibilityMode::Rays;
   std::unique_ptr<LongerPaths> m_paths;

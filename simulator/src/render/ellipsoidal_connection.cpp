@@ -122,9 +122,11 @@ std::size_t EllipsoidalConnection::query(const Vec3& f1, const Vec3& f2, double 
   return m_ids.size();
 }
 
-void EllipsoidalConnection::set_importance(std::size_t i, double importance, bool fine_model) {
+void EllipsoidalConnection::set_importance(std::size_t i, double importance, bool fine_model,
+                                           double visible_share) {
   TriangleState& ts = m_tri[i];
   ts.importance = importance;
+  ts.inv_visible_share = visible_share > 0.0 ? 1.0 / visible_share : 1.0;
   ts.use_tent = false;
   ts.beta = 1.0;
   if (fine_model && importance > 0.0 && ts.k_first <= ts.k_last) model_tau(i);
@@ -169,6 +171,7 @@ void EllipsoidalConnection::build() {
   const int nb = m_k1 - m_k0 + 1;
   m_bin_cands.assign(std::size_t(std::max(nb, 0)) + 1, 0);
   m_bin_weight.assign(std::size_t(std::max(nb, 0)), 0.0);
+  m_bin_weight_all.assign(std::size_t(std::max(nb, 0)), 0.0);
   if (nb <= 0) return;
   const std::size_t nt = m_ids.size();
   for (std::size_t i = 0; i < nt; ++i) {
@@ -202,6 +205,7 @@ void EllipsoidalConnection::build() {
       const double w = len > 0.0 ? ts.importance * share : 0.0;
       m_cands[m_fill[std::size_t(k - m_k0)]++] = {std::uint32_t(i), w, 0.0};
       m_bin_weight[std::size_t(k - m_k0)] += w;
+      m_bin_weight_all[std::size_t(k - m_k0)] += w * ts.inv_visible_share;
     }
   }
   // Pick probabilities p_j = w_j / sum w and their running sums. Candidates with w_j = 0 (a
@@ -227,6 +231,12 @@ void EllipsoidalConnection::build() {
 double EllipsoidalConnection::bin_weight(int k) const {
   if (k < m_k0 || k > m_k1) return 0.0;
   return m_bin_weight[std::size_t(k - m_k0)];
+}
+
+double EllipsoidalConnection::bin_visible_share(int k) const {
+  if (k < m_k0 || k > m_k1) return 1.0;
+  const double all = m_bin_weight_all[std::size_t(k - m_k0)];
+  return all > 0.0 ? std::min(1.0, m_bin_weight[std::size_t(k - m_k0)] / all) : 1.0;
 }
 
 const SectionSetup& EllipsoidalConnection::setup_of(std::size_t i) {

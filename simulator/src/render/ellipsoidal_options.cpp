@@ -7,6 +7,8 @@ namespace {
 constexpr const char* kEstimator = "ellipsoidal";  // its name in the estimator registry
 constexpr long long kDefaultGuideRays = 1500000;
 constexpr long long kMaxGuideRays = 1LL << 40;
+// render.allocation's values, in the order of EllipsoidalOptions::Allocation.
+constexpr const char* kAllocationNames[] = {"deviation", "proportional", "uniform"};
 
 const EstimatorOptionsRegistrar registrar{
     kEstimator, [](const ConfigNode& render) -> std::shared_ptr<const EstimatorOptions> {
@@ -19,10 +21,13 @@ EllipsoidalOptions parse_ellipsoidal_options(const ConfigNode& render) {
   EllipsoidalOptions o;
   // visibility_shortcuts (default true): exact shortcuts for occlusion, see ellipsoidal.cpp.
   o.visibility_shortcuts = render.get_bool("visibility_shortcuts", true);
-  // allocation (default proportional): how the samples of a scan point are spread over its
-  // bins; `samples` is then the mean per bin.
-  o.proportional_allocation =
-      render.get_choice("allocation", "proportional", {"proportional", "uniform"}) == "proportional";
+  // allocation (default deviation): how the samples of a scan point are spread over its bins;
+  // `samples` is then the mean per bin.
+  const std::string allocation =
+      render.get_choice("allocation", kAllocationNames[0],
+                        {kAllocationNames[0], kAllocationNames[1], kAllocationNames[2]});
+  for (int i = 0; i < 3; ++i)
+    if (allocation == kAllocationNames[i]) o.allocation = EllipsoidalOptions::Allocation(i);
   // guide_rays (default 1.5e6, 0 = off): budget of the visibility guide.
   o.guide_rays = render.get_int("guide_rays", kDefaultGuideRays, 0, kMaxGuideRays);
   return o;
@@ -30,7 +35,7 @@ EllipsoidalOptions parse_ellipsoidal_options(const ConfigNode& render) {
 
 void EllipsoidalOptions::write(YamlWriter& w) const {
   w.key("visibility_shortcuts").value(visibility_shortcuts);
-  w.key("allocation").value(proportional_allocation ? "proportional" : "uniform");
+  w.key("allocation").value(kAllocationNames[int(allocation)]);
   w.key("guide_rays").value(guide_rays);
 }
 

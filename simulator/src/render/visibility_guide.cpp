@@ -60,6 +60,7 @@ VisibilityGuide::VisibilityGuide(const EmbreeScene& rays, const SpotGrid& grid,
       m_bits[a * n + f] = !small || rays.visible(s, centroids[f]) ? 1 : 0;
     }
   });
+  build_near(ax.size(), ay.size());
   // Spot (ix, iy) is grid.spots[ix * ny + iy].
   m_cells.resize(grid.size());
   const std::uint32_t nay = std::uint32_t(ay.size());
@@ -76,8 +77,25 @@ VisibilityGuide::VisibilityGuide(const EmbreeScene& rays, const SpotGrid& grid,
       Cell& c = m_cells[std::size_t(ix) * ny + iy];
       c.anchor = {x0 * nay + y0, x1 * nay + y0, x0 * nay + y1, x1 * nay + y1};
       c.w = {(1 - wx) * (1 - wy), wx * (1 - wy), (1 - wx) * wy, wx * wy};
+      c.block = std::uint32_t(x0) * nay + std::uint32_t(y0);
     }
   }
+}
+
+// m_near for every anchor interval (x0, y0), indexed like its first anchor x0 * nay + y0: the OR of
+// the bits of anchors x0 - 1 .. x0 + 2 by y0 - 1 .. y0 + 2 (clipped to the lattice).
+void VisibilityGuide::build_near(std::size_t nax, std::size_t nay) {
+  const std::size_t n = m_triangles;
+  m_near.assign(nax * nay * n, 0);
+  parallel_for(nax * nay, [&](std::size_t b) {
+    const long x0 = long(b / nay), y0 = long(b % nay);
+    std::uint8_t* out = &m_near[b * n];
+    for (long x = std::max(0L, x0 - 1); x <= std::min(long(nax) - 1, x0 + 2); ++x)
+      for (long y = std::max(0L, y0 - 1); y <= std::min(long(nay) - 1, y0 + 2); ++y) {
+        const std::uint8_t* bits = &m_bits[(std::size_t(x) * nay + std::size_t(y)) * n];
+        for (std::size_t f = 0; f < n; ++f) out[f] |= bits[f];
+      }
+  });
 }
 
 }  // namespace ellipsis

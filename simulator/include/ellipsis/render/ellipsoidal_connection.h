@@ -66,7 +66,10 @@ class EllipsoidalConnection {
   const PathLengthRange& range(std::size_t i) const { return m_ranges[i]; }
   // importance >= 0 (0: the triangle cannot contribute, e.g. the opaque rule); fine_model false
   // makes its tau density uniform (for triangles the caller expects to contribute little).
-  void set_importance(std::size_t i, double importance, bool fine_model = true);
+  // visible_share in (0, 1]: the factor of importance that is the caller's guess of how much of
+  // the triangle is unoccluded (1: no guess); only bin_visible_share() reads it.
+  void set_importance(std::size_t i, double importance, bool fine_model = true,
+                      double visible_share = 1.0);
 
   // Step 2: the candidates of every bin and their pick probabilities.
   void build();
@@ -74,6 +77,9 @@ class EllipsoidalConnection {
   int last_bin() const { return m_k1; }
   // Sum of bin k's pick weights: the importance-weighted area in the bin (0: nothing to pick).
   double bin_weight(int k) const;
+  // bin_weight(k) over the same sum without the visible shares: the share of the bin's weight
+  // the caller expects unoccluded (1 without guesses; meaningful where bin_weight(k) > 0).
+  double bin_visible_share(int k) const;
 
   // Step 3: one sample of bin k (bin_weight(k) > 0) from two uniform numbers in [0, 1); u
   // stratified over a bin's samples stratifies the triangle choice and tau. False when the
@@ -107,6 +113,7 @@ class EllipsoidalConnection {
   struct TriangleState {
     Tent tent;
     double importance = 0;
+    double inv_visible_share = 1;  // 1 / visible_share of set_importance
     double beta = 1;               // uniform share of its tau density
     int k_first = 0, k_last = -1;  // the bins its exact range spans
     bool use_tent = false;
@@ -130,7 +137,7 @@ class EllipsoidalConnection {
   std::vector<TriangleState> m_tri;       // parallel to m_ids
   std::vector<Candidate> m_cands;         // every bin's candidates, CSR by m_bin_cands
   std::vector<std::uint32_t> m_bin_cands, m_fill;
-  std::vector<double> m_bin_weight;
+  std::vector<double> m_bin_weight, m_bin_weight_all;  // with and without the visible shares
   std::vector<SectionSetup> m_setups;
 };
 

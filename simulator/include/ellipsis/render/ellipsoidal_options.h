@@ -13,10 +13,14 @@ struct EllipsoidalOptions final : EstimatorOptions {
   // (ellipsoidal.cpp): one planar scene, or a single convex object. false forces a ray per
   // connection (for checks).
   bool visibility_shortcuts = true;
-  // allocation: proportional: a scan point's samples x (bins it can reach) are spread over its
-  // bins in proportion to each bin's estimated signal (at least one each), so `samples` is the
-  // mean per bin; uniform: exactly `samples` in every reachable bin.
-  bool proportional_allocation = true;
+  // allocation: how a scan point's samples x (bins it can reach) are spread over its bins, at
+  // least one each, so that `samples` is the mean per bin:
+  //   deviation (default): in proportion to each bin's estimated standard deviation, i.e. its
+  //     estimated signal, scaled up where the visibility guide expects part of it occluded;
+  //   proportional: in proportion to each bin's estimated signal;
+  //   uniform: exactly `samples` in every reachable bin.
+  enum class Allocation { Deviation, Proportional, Uniform };
+  Allocation allocation = Allocation::Deviation;
   // guide_rays (with visibility): at most this many rays from a coarse lattice of scan points to
   // the triangles' centroids, which steer the triangle choice away from hidden triangles (an
   // importance heuristic; the estimate stays unbiased). 0 turns it off.

@@ -6,6 +6,11 @@
 // centroid, and gives, for any spot of the grid and triangle, the bilinear interpolation of
 // those bits among the four anchors around the spot, floored at kFloor. Only triangles small
 // against their distance (diameter < kSmall x distance) are guided; others count as visible.
+// Near-visibility: where the four anchors say hidden but an anchor one lattice step further out
+// (the 4 x 4 block around the spot) sees the triangle, the spot may well see it too (shadow edges
+// move between anchors): it gets kNearVisible instead of the floor. Without that, a triangle
+// seen from the spot but not from its four anchors is picked 1/kFloor = 20 x too rarely, and its
+// samples are the renders' fireflies (on the bunny the worst bin is off 3 x less with it).
 // A path l -> x -> s needs both legs free: its guide weight is the laser grid's weight at l
 // times the sensor grid's at s, or the one weight where l = s (the two legs are one segment).
 //
@@ -28,6 +33,7 @@ class EmbreeScene;
 class VisibilityGuide {
  public:
   static constexpr double kFloor = 0.05;
+  static constexpr double kNearVisible = 0.5;
   static constexpr double kSmall = 0.2;
 
   // No guide: weight() is 1 everywhere.
@@ -43,24 +49,30 @@ class VisibilityGuide {
 
   bool empty() const { return m_bits.empty(); }
   int stride() const { return m_stride; }
-  // In [kFloor, 1]: the interpolated visibility of triangle `triangle` from spot `point`.
+  // In [kFloor, 1]: the interpolated visibility of triangle `triangle` from spot `point`, at
+  // least kNearVisible where an anchor of the spot's 4 x 4 block sees it.
   double weight(std::size_t point, std::uint32_t triangle) const {
     if (m_bits.empty()) return 1.0;
     const Cell& c = m_cells[point];
     double v = 0.0;
     for (int q = 0; q < 4; ++q)
       v += c.w[q] * m_bits[std::size_t(c.anchor[q]) * m_triangles + triangle];
+    if (v < kNearVisible && m_near[std::size_t(c.block) * m_triangles + triangle])
+      return kNearVisible;
     return v > kFloor ? v : kFloor;
   }
 
  private:
-  struct Cell {  // a scan point's four anchors and bilinear weights
+  void build_near(std::size_t anchors_x, std::size_t anchors_y);
+  struct Cell {  // a scan point's four anchors and bilinear weights, and its 4 x 4 block
     std::array<std::uint32_t, 4> anchor;
     std::array<double, 4> w;
+    std::uint32_t block;
   };
   std::size_t m_triangles = 0;
   int m_stride = 0;
   std::vector<std::uint8_t> m_bits;  // anchor-major, one byte per (anchor, triangle)
+  std::vector<std::uint8_t> m_near;  // block-major: any anchor of the block sees the triangle
   std::vector<Cell> m_cells;         // per spot
 };
 
