@@ -13,6 +13,7 @@
 
 #include "apps/cli_runner.h"
 #include "ellipsis/io/capture_file.h"
+#include "sanitizer.h"
 
 namespace ellipsis {
 namespace {
@@ -85,13 +86,6 @@ std::pair<int, long long> run_measured(const std::vector<std::string>& args, con
 // the same program rendering a 2 x 2 x 2 x 2 capture (the libraries alone take about 60 MiB).
 // AddressSanitizer's quarantine holds up to 256 MiB of freed memory and its shadow adds to the
 // RSS, so the bound below is not the program's under .ci/sanitize (docs/reliability.md).
-#if defined(__SANITIZE_ADDRESS__)
-#define ELLIPSIS_TEST_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define ELLIPSIS_TEST_UNDER_ASAN 1
-#endif
-#endif
 
 TEST(CliModes, StreamedExhaustiveRenderStaysBelowItsOutput) {
 #ifdef ELLIPSIS_TEST_UNDER_ASAN

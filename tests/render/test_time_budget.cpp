@@ -8,6 +8,7 @@
 #include "ellipsis/render/pass_schedule.h"
 #include "ellipsis/render/renderer.h"
 #include "render/transient_stats.h"
+#include "sanitizer.h"
 
 namespace ellipsis {
 namespace {
@@ -51,6 +52,10 @@ TEST(PassSchedule, GrowsFromOneSampleToTheCap) {
 // One pass of 2^20 samples per bin would take hours; the budget still holds (the first pass, one
 // sample per bin, is far shorter than it). Bound: B + 10 %, plus 50 ms for the threads to see it.
 TEST(TimeBudget, HoldsWhenOnePassIsLongerThanTheBudget) {
+#ifdef ELLIPSIS_TEST_UNDER_ASAN
+  // The sanitized first pass alone takes several seconds (9.8 s in one .ci/sanitize run).
+  GTEST_SKIP() << "wall time is not the program's under AddressSanitizer";
+#endif
   const double budget = 1.0;
   const RenderConfig c = parse(
       bunny("[16, 16]", 128, "{method: ellipsoidal, samples: 1048576, time_budget: 1.0}"),
