@@ -19,8 +19,8 @@
 //     of W the visibility guide expects unoccluded: a bin whose samples are partly occluded
 //     has a relative variance of about (1 - v) / v from visibility alone (Neyman allocation:
 //     n_k proportional to sigma_k minimises the sum of the bins' variances). On the bunny at
-//     8 and 32 samples: rel L2 3-7 % lower MSE, the 99.9th-percentile bin error 1.4-1.5 x
-//     lower than proportional (docs/bench.md);
+//     8 samples: the same rel L2 as proportional, a 99.9th-percentile bin error 1.4 x lower
+//     (docs/rendering.md, "Sample allocation");
 //   - the visibility guide (render.guide_rays, visibility_guide.h): rays from coarse lattices of
 //     laser and sensor spots to every triangle's centroid scale the importance, floored at 5 %
 //     (50 % where a nearby anchor sees it), so hidden triangles are rarely picked (each sample's
