@@ -21,6 +21,10 @@ TEST(EllipsoidalOptions, SamplingKeys) {
   const RenderConfig d = parse("");
   EXPECT_EQ(ellipsoidal_options(d).allocation, EllipsoidalOptions::Allocation::Deviation);
   EXPECT_EQ(ellipsoidal_options(d).guide_rays, 1500000);
+  EXPECT_EQ(ellipsoidal_options(d).cluster_above, 32768);
+  EXPECT_EQ(ellipsoidal_options(parse("render: {cluster_above: 0}\n")).cluster_above, 0);
+  EXPECT_EQ(
+      ellipsoidal_options(parse(to_yaml(parse("render: {cluster_above: 5}\n")))).cluster_above, 5);
   EXPECT_TRUE(ellipsoidal_options(d).visibility_shortcuts);
   for (const auto& [name, value] :
        {std::pair{"deviation", EllipsoidalOptions::Allocation::Deviation},

@@ -101,6 +101,7 @@ class EllipsoidalEstimator final : public Estimator {
     }
     m_visibility = choose_visibility(config);
     m_allocation = ellipsoidal_options(config).allocation;
+    m_clustered = (long long)n > ellipsoidal_options(config).cluster_above;
     // The guides are built from rays whenever occlusion is possible, also under the convex
     // shortcut, so the shortcuts change no random decision (tests compare them sample for
     // sample). A planar scene needs none: every centroid is visible, the weights would all be 1.
@@ -147,19 +148,33 @@ class EllipsoidalEstimator final : public Estimator {
     const int k1 = std::min(m_geometry.bins - 1, int(std::floor((reach.max - t0) / dt)));
     if (k0 > k1) return;
 
-    // The opaque rule holds for the whole plane: l and s on opposite sides, no contribution
-    // (about half a closed mesh). Tested in the query, before the exact range: the candidates
-    // and their order are the same as when such triangles got importance 0.
-    const std::size_t nt = conn.query(l.p, s.p, t0, dt, k0, k1, /*same_side_only=*/true);
-    for (std::size_t i = 0; i < nt; ++i) {
-      const std::uint32_t id = conn.triangle(i);
+    const auto importance_of = [&](std::uint32_t id) {
       const double ws = m_sensor_guide.weight(si, id);
       const double wl =
           one_leg ? 1.0 : (m_laser_guide.empty() ? 1.0 : m_laser_guide.weight(li, id));
       // Hidden from all four anchors of a grid: rarely picked (5 % weight) and its samples
       // mostly occluded, so the cheap uniform tau model will do (still p > 0: unbiased).
       const bool fine = ws > VisibilityGuide::kFloor && wl > VisibilityGuide::kFloor;
-      conn.set_importance(i, m_mesh.area[id] * proxy(id, l, s) * ws * wl, fine, ws * wl);
+      return TriangleImportance{m_mesh.area[id] * proxy(id, l, s) * ws * wl, fine, ws * wl};
+    };
+    // The opaque rule holds for the whole plane: l and s on opposite sides, no contribution
+    // (about half a closed mesh). Tested in the query, before the exact range: the candidates
+    // and their order are the same as when such triangles got importance 0.
+    if (m_clustered) {
+      // A cluster's importance: its representative's, for the cluster's whole area.
+      const std::size_t nc = conn.query_clusters(l.p, s.p, t0, dt, k0, k1, true, importance_of);
+      for (std::size_t i = 0; i < nc; ++i) {
+        const ConnectionMesh::Cluster& cl = m_mesh.clusters[conn.cluster(i)];
+        const TriangleImportance r = importance_of(cl.representative);
+        const double a = m_mesh.area[cl.representative];
+        conn.set_importance(i, a > 0.0 ? r.importance * (cl.area / a) : 0.0, true, r.visible_share);
+      }
+    } else {
+      const std::size_t nt = conn.query(l.p, s.p, t0, dt, k0, k1, /*same_side_only=*/true);
+      for (std::size_t i = 0; i < nt; ++i) {
+        const TriangleImportance r = importance_of(conn.triangle(i));
+        conn.set_importance(i, r.importance, r.fine_model, r.visible_share);
+      }
     }
     conn.build();
 
@@ -273,6 +288,7 @@ class EllipsoidalEstimator final : public Estimator {
   mutable tbb::enumerable_thread_specific<Scratch> m_scratch;
   std::vector<Vec3> m_normal, m_centroid;
   EllipsoidalOptions::Allocation m_allocation = EllipsoidalOptions::Allocation::Deviation;
+  bool m_clustered = false;                       // render.cluster_above: the two-level choice
   VisibilityGuide m_sensor_guide, m_laser_guide;  // the laser guide only for l != s
   VisibilityMode m_visibility = VisibilityMode::Rays;
   std::unique_ptr<LongerPaths> m_paths;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "ellipsis/geometry/arc_sampling.h"
 #include "ellipsis/geometry/closest_point.h"
@@ -53,6 +54,7 @@ ConnectionMesh::ConnectionMesh(const PathLengthBvh& b) : bvh(b) {
     edge_length2.push_back(
         {(t.p1 - t.p0).squaredNorm(), (t.p2 - t.p1).squaredNorm(), (t.p0 - t.p2).squaredNorm()});
   }
+  clusters = cut_clusters(bvh, area);
   slot_normal.reserve(n);
   for (std::size_t s = 0; s < n; ++s)
     slot_normal.push_back(bvh.slot_triangle(std::uint32_t(s)).normal());
@@ -87,21 +89,25 @@ double EllipsoidalConnection::Tent::inverse(double u) const {
 EllipsoidalConnection::EllipsoidalConnection(const ConnectionMesh& mesh)
     : m_mesh(mesh), m_query(mesh.bvh) {}
 
-std::size_t EllipsoidalConnection::query(const Vec3& f1, const Vec3& f2, double t0, double dt,
-                                         int k0, int k1, bool same_side_only) {
+void EllipsoidalConnection::begin_window(const Vec3& f1, const Vec3& f2, double t0, double dt,
+                                         int k0, int k1) {
   m_foci = Foci(f1, f2);
   m_t0 = t0;
   m_dt = dt;
   m_k0 = k0;
   m_k1 = k1;
   m_setups.clear();
-  if (k0 > k1) {
-    m_ids.clear();
-    m_ranges.clear();
-    m_tri.clear();
-    return 0;
-  }
-  m_query.set_foci(f1, f2);
+  m_ids.clear();
+  m_ranges.clear();
+  m_tri.clear();
+  m_clustered = false;
+  if (k0 <= k1) m_query.set_foci(f1, f2);
+}
+
+std::size_t EllipsoidalConnection::query(const Vec3& f1, const Vec3& f2, double t0, double dt,
+                                         int k0, int k1, bool same_side_only) {
+  begin_window(f1, f2, t0, dt, k0, k1);
+  if (k0 > k1) return 0;
   const double tau0 = std::max(0.0, t0 + k0 * dt), tau1 = t0 + (k1 + 1) * dt;
   if (same_side_only) {
     m_query.query_slots(tau0, tau1, &m_ids, &m_ranges, [&](std::uint32_t slot) {
@@ -124,6 +130,10 @@ std::size_t EllipsoidalConnection::query(const Vec3& f1, const Vec3& f2, double 
 
 void EllipsoidalConnection::set_importance(std::size_t i, double importance, bool fine_model,
                                            double visible_share) {
+  if (m_clustered) {
+    set_cluster_importance(i, importance, visible_share);
+    return;
+  }
   TriangleState& ts = m_tri[i];
   ts.importance = importance;
   ts.inv_visible_share = visible_share > 0.0 ? 1.0 / visible_share : 1.0;
@@ -172,50 +182,74 @@ void EllipsoidalConnection::build() {
   m_bin_cands.assign(std::size_t(std::max(nb, 0)) + 1, 0);
   m_bin_weight.assign(std::size_t(std::max(nb, 0)), 0.0);
   m_bin_weight_all.assign(std::size_t(std::max(nb, 0)), 0.0);
+  m_cands.clear();
   if (nb <= 0) return;
-  const std::size_t nt = m_ids.size();
-  for (std::size_t i = 0; i < nt; ++i) {
+  if (m_clustered) {
+    build_cluster_choices();
+    return;
+  }
+  build_bins(0, std::uint32_t(m_ids.size()), m_k0, m_k1, m_bin_cands.data(), m_bin_weight.data(),
+             m_bin_weight_all.data());
+}
+
+// The candidates of triangles [first, end) in bins k0..k1, appended to m_cands: offsets[0..nb]
+// (absolute indices into m_cands) and the bins' weight totals, with and without visible shares.
+void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, int k0, int k1,
+                                       std::uint32_t* offsets, double* bin_weight,
+                                       double* bin_weight_all) {
+  const int nb = k1 - k0 + 1;
+  const std::uint32_t base = std::uint32_t(m_cands.size());
+  std::fill(offsets, offsets + nb + 1, 0u);
+  std::fill(bin_weight, bin_weight + nb, 0.0);
+  std::fill(bin_weight_all, bin_weight_all + nb, 0.0);
+  for (std::uint32_t i = first; i < end; ++i) {
     const TriangleState& ts = m_tri[i];
     if (!(ts.importance > 0.0)) continue;
-    for (int k = ts.k_first; k <= ts.k_last; ++k) ++m_bin_cands[std::size_t(k - m_k0) + 1];
+    for (int k = std::max(ts.k_first, k0); k <= std::min(ts.k_last, k1); ++k)
+      ++offsets[std::size_t(k - k0) + 1];
   }
-  for (int k = 0; k < nb; ++k) m_bin_cands[k + 1] += m_bin_cands[k];
+  offsets[0] = base;
+  for (int k = 0; k < nb; ++k) offsets[k + 1] += offsets[k];
   // Candidates of every bin in query order (spatially coherent), with their pick weights: the
   // importance times the triangle's area share in the bin.
-  m_cands.resize(m_bin_cands[nb]);
-  m_fill.assign(m_bin_cands.begin(), m_bin_cands.end() - 1);
-  for (std::size_t i = 0; i < nt; ++i) {
+  m_cands.resize(offsets[nb]);
+  m_fill.assign(offsets, offsets + nb);
+  for (std::uint32_t i = first; i < end; ++i) {
     const TriangleState& ts = m_tri[i];
     if (!(ts.importance > 0.0)) continue;
     const PathLengthRange& r = m_ranges[i];
     const double inv_span = 1.0 / std::max(r.max - r.min, 1e-300);
     double cdf_lo = -1.0;  // tent CDF at the current bin's lower end, carried across bins
-    for (int k = ts.k_first; k <= ts.k_last; ++k) {
+    for (int k = std::max(ts.k_first, k0); k <= std::min(ts.k_last, k1); ++k) {
       const double tau0 = std::max(0.0, m_t0 + k * m_dt), tau1 = m_t0 + (k + 1) * m_dt;
       const double lo = std::max(tau0, r.min), hi = std::min(tau1, r.max);
       const double len = std::max(0.0, hi - lo);  // 0: touches the bin in one tau, no measure
-      double t_lo = 0.0, mass = 0.0, share = len * inv_span;
+      double share = len * inv_span;
       if (ts.use_tent) {
-        t_lo = cdf_lo >= 0.0 ? cdf_lo : ts.tent.cdf(lo);
+        const double t_lo = cdf_lo >= 0.0 ? cdf_lo : ts.tent.cdf(lo);
         const double t_hi = ts.tent.cdf(hi);
         cdf_lo = t_hi;
-        mass = t_hi - t_lo;
-        share = mass + kOverlapFloor * share;
+        share = (t_hi - t_lo) + kOverlapFloor * share;
       }
       const double w = len > 0.0 ? ts.importance * share : 0.0;
-      m_cands[m_fill[std::size_t(k - m_k0)]++] = {std::uint32_t(i), w, 0.0};
-      m_bin_weight[std::size_t(k - m_k0)] += w;
-      m_bin_weight_all[std::size_t(k - m_k0)] += w * ts.inv_visible_share;
+      m_cands[m_fill[std::size_t(k - k0)]++] = {i, w, 0.0};
+      bin_weight[k - k0] += w;
+      bin_weight_all[k - k0] += w * ts.inv_visible_share;
     }
   }
-  // Pick probabilities p_j = w_j / sum w and their running sums. Candidates with w_j = 0 (a
-  // single-tau touch) are never picked: the last one with p_j > 0 closes the CDF at exactly 1.
+  normalise_bins(offsets, bin_weight, nb);
+}
+
+// Pick probabilities p_j = w_j / sum w and their running sums. Candidates with w_j = 0 (a
+// single-tau touch) are never picked: the last one with p_j > 0 closes the CDF at exactly 1.
+void EllipsoidalConnection::normalise_bins(const std::uint32_t* offsets, const double* bin_weight,
+                                           int nb) {
   for (int k = 0; k < nb; ++k) {
-    const double wsum = m_bin_weight[std::size_t(k)];
+    const double wsum = bin_weight[k];
     if (!(wsum > 0.0)) continue;
     const double inv = 1.0 / wsum;
     double cdf = 0.0;
-    const std::uint32_t c0 = m_bin_cands[k], c1 = m_bin_cands[k + 1];
+    const std::uint32_t c0 = offsets[k], c1 = offsets[k + 1];
     std::uint32_t last = c0;
     for (std::uint32_t j = c0; j < c1; ++j) {
       Candidate& c = m_cands[j];
@@ -273,13 +307,22 @@ double EllipsoidalConnection::pdf_tau(const TriangleState& ts, const Overlap& o,
 }
 
 bool EllipsoidalConnection::sample(int k, double u, double u_arc, ConnectionSample* out) {
-  const std::uint32_t c0 = bin_begin(k), c1 = bin_end(k);
+  if (m_clustered) return sample_clustered(k, u, u_arc, out);
+  return sample_triangle(bin_begin(k), bin_end(k), k, u, u_arc, 1.0, out);
+}
+
+// One sample among the candidates [c0, c1) of bin k, u in [0, 1) over their CDF; p_outer is the
+// probability of having come to this list (a cluster's, or 1).
+bool EllipsoidalConnection::sample_triangle(std::uint32_t c0, std::uint32_t c1, int k, double u,
+                                            double u_arc, double p_outer, ConnectionSample* out) {
   if (c0 == c1) return false;
   const std::uint32_t j =
       std::uint32_t(std::upper_bound(m_cands.begin() + c0, m_cands.begin() + (c1 - 1), u,
                                      [](double x, const Candidate& c) { return x < c.cdf; }) -
                     m_cands.begin());
   const Candidate& c = m_cands[j];
+  if (!(c.p > 0.0))
+    return false;  // a list whose weights are all 0 (a cluster's bin it only touches)
   const TriangleState& ts = m_tri[c.index];
   const Overlap o = overlap(c.index, k);
   const double c_lo = j > c0 ? m_cands[j - 1].cdf : 0.0;
@@ -302,11 +345,12 @@ bool EllipsoidalConnection::sample(int k, double u, double u_arc, ConnectionSamp
   out->x = smp.x;
   out->triangle = m_ids[c.index];
   out->tau = tau;
-  out->inv_pdf = smp.weight() / (c.p * ptau);
+  out->inv_pdf = smp.weight() / (p_outer * c.p * ptau);
   return true;
 }
 
 double EllipsoidalConnection::pdf(int k, std::uint32_t id, const Vec3& x) {
+  if (m_clustered) throw std::logic_error("EllipsoidalConnection::pdf: not for query_clusters");
   if (k < m_k0 || k > m_k1) return 0.0;
   for (std::uint32_t j = bin_begin(k); j < bin_end(k); ++j) {
     const Candidate& c = m_cands[j];

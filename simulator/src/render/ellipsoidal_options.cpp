@@ -7,6 +7,10 @@ namespace {
 constexpr const char* kEstimator = "ellipsoidal";  // its name in the estimator registry
 constexpr long long kDefaultGuideRays = 1500000;
 constexpr long long kMaxGuideRays = 1LL << 40;
+// Between the bunny (3674 triangles: a pass's ~160 samples per scan point open most of its ~230
+// clusters) and large_mesh (327680); 2^15.
+constexpr long long kDefaultClusterAbove = 32768;
+constexpr long long kMaxTriangles = 1LL << 40;
 // render.allocation's values, in the order of EllipsoidalOptions::Allocation.
 constexpr const char* kAllocationNames[] = {"deviation", "proportional", "uniform"};
 
@@ -30,6 +34,8 @@ EllipsoidalOptions parse_ellipsoidal_options(const ConfigNode& render) {
     if (allocation == kAllocationNames[i]) o.allocation = EllipsoidalOptions::Allocation(i);
   // guide_rays (default 1.5e6, 0 = off): budget of the visibility guide.
   o.guide_rays = render.get_int("guide_rays", kDefaultGuideRays, 0, kMaxGuideRays);
+  // cluster_above (default 32768): triangle count above which the two-level choice is used.
+  o.cluster_above = render.get_int("cluster_above", kDefaultClusterAbove, 0, kMaxTriangles);
   return o;
 }
 
@@ -37,6 +43,7 @@ void EllipsoidalOptions::write(YamlWriter& w) const {
   w.key("visibility_shortcuts").value(visibility_shortcuts);
   w.key("allocation").value(kAllocationNames[int(allocation)]);
   w.key("guide_rays").value(guide_rays);
+  w.key("cluster_above").value(cluster_above);
 }
 
 const EllipsoidalOptions& ellipsoidal_options(const RenderConfig& config) {

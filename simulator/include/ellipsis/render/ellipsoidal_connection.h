@@ -19,12 +19,22 @@
 //      uniformly in angle on the section's arcs (geometry/arc_sampling.h), weighted by the
 //      measure M = dA / (dtau dphi);
 //   inv_pdf = M / (pdf_angle p_j pdf_tau): the area per sample.
+// Two-level choice (for meshes too large for step 1 to touch every triangle of every scan point;
+// docs/rendering.md, "Clusters"): query_clusters replaces step 1 by the mesh's clusters (BVH
+// subtrees of at most ConnectionMesh::kClusterTriangles triangles, with their box's conservative
+// path-length range), the caller sets each cluster's importance, build() makes the bins' cluster
+// choices (weight = importance x the share of the cluster's range in the bin), and sample()
+// picks a cluster, then, inside it, a triangle exactly as in step 2-3. A cluster's triangles are
+// set up (exact ranges, the caller's importance through a callback, the tau model, per-bin
+// choices) the first time a sample picks it, once per foci: the setup grows with the samples,
+// not with the mesh. The pick probability is P(cluster | bin) x P(triangle | cluster, bin).
 // Not thread-safe: one connection per thread (the BVH is shared, read-only). After warm-up it
 // allocates nothing in its hot path.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "ellipsis/geometry/bvh.h"
@@ -36,11 +46,37 @@ namespace ellipsis {
 // The tau-independent shape data of the BVH's triangles that the tau model uses, built once per
 // scene and shared by every connection.
 struct ConnectionMesh {
+  // Triangles per cluster, at most: the per-foci cost is (clusters + opened clusters x their
+  // triangles), least near sqrt(triangles x cluster cost / (samples x triangle cost)), which
+  // is ~10-20 for 10^5-10^6 triangles at ~10^3 samples per scan point.
+  static constexpr std::uint32_t kClusterTriangles = 16;
+  struct Cluster {
+    std::uint32_t slot_begin = 0, slot_end = 0;  // its triangles: these BVH leaf slots
+    Box3 box;
+    double area = 0;                                   // total area of its triangles
+    std::uint32_t representative = 0;                  // original id of its largest triangle
+    Vec3 centroid = Vec3::Zero();                      // of its area
+    Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();  // covariance of its area about centroid
+  };
   explicit ConnectionMesh(const PathLengthBvh& bvh);
   const PathLengthBvh& bvh;
   std::vector<double> area, diameter;
   std::vector<std::array<double, 3>> edge_length2;  // |p1-p0|^2, |p2-p1|^2, |p0-p2|^2
   std::vector<Vec3> slot_normal;                    // unit normals in the BVH's leaf order
+  std::vector<Cluster> clusters;                    // a cut of the BVH, in leaf order
+};
+
+// The highest BVH nodes with at most kClusterTriangles triangles, in leaf order (for
+// ConnectionMesh::clusters).
+std::vector<ConnectionMesh::Cluster> cut_clusters(const PathLengthBvh& bvh,
+                                                  const std::vector<double>& area);
+
+// What the caller knows of one triangle (original id) when a cluster opens: the arguments of
+// set_importance.
+struct TriangleImportance {
+  double importance = 0;
+  bool fine_model = true;
+  double visible_share = 1;
 };
 
 struct ConnectionSample {
@@ -70,6 +106,16 @@ class EllipsoidalConnection {
   // the triangle is unoccluded (1: no guess); only bin_visible_share() reads it.
   void set_importance(std::size_t i, double importance, bool fine_model = true,
                       double visible_share = 1.0);
+
+  // Two-level step 1: the clusters whose conservative range meets the window; their triangles
+  // come from `triangle_importance` when a sample first picks them. Then set_importance(i, ...)
+  // sets cluster i's importance (fine_model is ignored), and build() makes the cluster choices.
+  std::size_t query_clusters(const Vec3& f1, const Vec3& f2, double t0, double dt, int k0, int k1,
+                             bool same_side_only,
+                             std::function<TriangleImportance(std::uint32_t)> triangle_importance);
+  // Cluster i of the last query_clusters: its index in ConnectionMesh::clusters.
+  std::uint32_t cluster(std::size_t i) const { return m_cluster_ids[i]; }
+  bool clustered() const { return m_clustered; }
 
   // Step 2: the candidates of every bin and their pick probabilities.
   void build();
@@ -121,6 +167,22 @@ class EllipsoidalConnection {
   };
 
   void model_tau(std::size_t i);
+  struct ClusterState {
+    std::int32_t bins = -1;  // once open: its per-bin offsets in m_open_bins (k_first..k_last+1)
+    int k_first = 0, k_last = -1;
+  };
+  void begin_window(const Vec3& f1, const Vec3& f2, double t0, double dt, int k0, int k1);
+  void add_triangle(std::uint32_t slot, const PathLengthRange& range);
+  void open_cluster(std::size_t c);
+  void build_bins(std::uint32_t first, std::uint32_t end, int k0, int k1, std::uint32_t* offsets,
+                  double* bin_weight, double* bin_weight_all);
+  void normalise_bins(const std::uint32_t* offsets, const double* bin_weight, int nb);
+  bool sample_triangle(std::uint32_t c0, std::uint32_t c1, int k, double u, double u_arc,
+                       double p_outer, ConnectionSample* out);
+  // The two-level parts (ellipsoidal_connection_clusters.cpp).
+  void set_cluster_importance(std::size_t i, double importance, double visible_share);
+  void build_cluster_choices();
+  bool sample_clustered(int k, double u, double u_arc, ConnectionSample* out);
   Overlap overlap(std::size_t i, int k) const;
   const SectionSetup& setup_of(std::size_t i);
   double pdf_tau(const TriangleState& ts, const Overlap& o, double tau) const;
@@ -139,6 +201,16 @@ class EllipsoidalConnection {
   std::vector<std::uint32_t> m_bin_cands, m_fill;
   std::vector<double> m_bin_weight, m_bin_weight_all;  // with and without the visible shares
   std::vector<SectionSetup> m_setups;
+  // Two-level state (query_clusters): the candidate clusters, their range and state, the
+  // callback, and the opened clusters' per-bin offsets into m_cands (after the cluster choices).
+  bool m_clustered = false, m_same_side_only = false;
+  std::function<TriangleImportance(std::uint32_t)> m_triangle_importance;
+  std::vector<std::uint32_t> m_cluster_ids;
+  std::vector<PathLengthRange> m_cluster_ranges;
+  std::vector<ClusterState> m_cluster_state;
+  std::vector<double> m_cluster_importance, m_cluster_inv_share, m_scratch_weight;
+  std::vector<std::array<double, 2>> m_cluster_tau;  // path length at the centroid, its spread
+  std::vector<std::uint32_t> m_open_bins;
 };
 
 }  // namespace ellipsis

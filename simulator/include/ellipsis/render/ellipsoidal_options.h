@@ -25,6 +25,11 @@ struct EllipsoidalOptions final : EstimatorOptions {
   // the triangles' centroids, which steer the triangle choice away from hidden triangles (an
   // importance heuristic; the estimate stays unbiased). 0 turns it off.
   long long guide_rays = 1500000;
+  // cluster_above: scenes with more triangles than this pick a cluster of triangles first and
+  // set up only the clusters their samples pick (render/ellipsoidal_connection.h); 0: always.
+  // Below it every scan point sets up every triangle it can reach, the better choice while
+  // a pass's samples would open most clusters anyway.
+  long long cluster_above = 32768;
 
   void write(YamlWriter& w) const override;
 };

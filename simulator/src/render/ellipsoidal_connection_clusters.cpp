@@ -1,0 +1,231 @@
+// The two-level choice of the ellipsoidal connection (ellipsoidal_connection.h): the cut of the
+// BVH into clusters, the clusters' choices per bin, and the clusters' triangles set up when a
+// sample first picks one.
+#include <algorithm>
+#include <cmath>
+
+#include "ellipsis/render/ellipsoidal_connection.h"
+
+namespace ellipsis {
+
+namespace {
+
+// Uniform share of a cluster's modelled path-length density (over its box's range): keeps every
+// bin the box reaches choosable whatever the normal model says.
+constexpr double kClusterUniformShare = 0.02;
+
+// The leaf slots [begin, end) under every node (depth first: the first child follows its parent,
+// the second is at `offset`).
+void node_slots(const PathLengthBvh& bvh, std::uint32_t node, std::vector<std::uint32_t>* begin,
+                std::vector<std::uint32_t>* end) {
+  const auto& nd = bvh.nodes()[node];
+  if (nd.count > 0) {
+    (*begin)[node] = nd.offset;
+    (*end)[node] = nd.offset + nd.count;
+    return;
+  }
+  node_slots(bvh, node + 1, begin, end);
+  node_slots(bvh, nd.offset, begin, end);
+  (*begin)[node] = (*begin)[node + 1];
+  (*end)[node] = (*end)[nd.offset];
+}
+
+}  // namespace
+
+// The highest nodes with at most kClusterTriangles triangles, in leaf order.
+std::vector<ConnectionMesh::Cluster> cut_clusters(const PathLengthBvh& bvh,
+                                                  const std::vector<double>& area) {
+  std::vector<ConnectionMesh::Cluster> out;
+  if (bvh.nodes().empty()) return out;
+  std::vector<std::uint32_t> begin(bvh.nodes().size()), end(bvh.nodes().size());
+  node_slots(bvh, 0, &begin, &end);
+  std::vector<std::uint32_t> stack{0};
+  while (!stack.empty()) {
+    const std::uint32_t n = stack.back();
+    stack.pop_back();
+    const auto& nd = bvh.nodes()[n];
+    if (end[n] - begin[n] > ConnectionMesh::kClusterTriangles && nd.count == 0) {
+      stack.push_back(nd.offset);  // second child after the first: leaf order
+      stack.push_back(n + 1);
+      continue;
+    }
+    ConnectionMesh::Cluster c;
+    c.slot_begin = begin[n];
+    c.slot_end = end[n];
+    c.box = nd.box;
+    double largest = -1.0;
+    for (std::uint32_t s = c.slot_begin; s < c.slot_end; ++s) {
+      const std::uint32_t id = bvh.order()[s];
+      c.area += area[id];
+      c.centroid += area[id] * bvh.slot_triangle(s).centroid();
+      if (area[id] > largest) {
+        largest = area[id];
+        c.representative = id;
+      }
+    }
+    if (c.area > 0.0) c.centroid /= c.area;
+    // Covariance of the area: each triangle's own, (1/12) sum (p_i - g)(p_i - g)^T about its
+    // centroid g, plus its centroid's offset (parallel axes), area-weighted.
+    for (std::uint32_t s = c.slot_begin; s < c.slot_end && c.area > 0.0; ++s) {
+      const Triangle& t = bvh.slot_triangle(s);
+      const Vec3 g = t.centroid(), d = g - c.centroid;
+      Eigen::Matrix3d m = d * d.transpose();
+      for (const Vec3& p : {t.p0, t.p1, t.p2}) m += (p - g) * (p - g).transpose() / 12.0;
+      c.spread += area[bvh.order()[s]] / c.area * m;
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::size_t EllipsoidalConnection::query_clusters(
+    const Vec3& f1, const Vec3& f2, double t0, double dt, int k0, int k1, bool same_side_only,
+    std::function<TriangleImportance(std::uint32_t)> triangle_importance) {
+  begin_window(f1, f2, t0, dt, k0, k1);
+  m_clustered = true;
+  m_same_side_only = same_side_only;
+  m_triangle_importance = std::move(triangle_importance);
+  m_cluster_ids.clear();
+  m_cluster_ranges.clear();
+  m_cluster_state.clear();
+  m_cluster_tau.clear();
+  m_open_bins.clear();
+  if (k0 > k1) return 0;
+  const double lo = std::max(0.0, t0 + k0 * dt) - m_query.margin();
+  const double hi = t0 + (k1 + 1) * dt + m_query.margin();
+  const double inv_dt = 1.0 / dt;
+  for (std::uint32_t c = 0; c < m_mesh.clusters.size(); ++c) {
+    // The box's range holds every triangle's exact range (conservative bounds).
+    const PathLengthRange r = path_length_bounds_fast(f1, f2, m_mesh.clusters[c].box);
+    if (!r.meets(lo, hi)) continue;
+    m_cluster_ids.push_back(c);
+    m_cluster_ranges.push_back(r);
+    ClusterState st;
+    st.k_first = std::max(k0, int(std::floor((r.min - t0) * inv_dt)));
+    st.k_last = std::min(k1, int(std::floor((r.max - t0) * inv_dt)));
+    m_cluster_state.push_back(st);
+    // Path length at the area centroid and its spread over the cluster, to first order:
+    // sigma^2 = g^T Spread g with g the path length's gradient there.
+    const ConnectionMesh::Cluster& cl = m_mesh.clusters[c];
+    const Vec3 d1 = cl.centroid - f1, d2 = cl.centroid - f2;
+    const double n1 = d1.norm(), n2 = d2.norm();
+    const Vec3 grad =
+        (n1 > 0.0 ? Vec3(d1 / n1) : Vec3::Zero()) + (n2 > 0.0 ? Vec3(d2 / n2) : Vec3::Zero());
+    m_cluster_tau.push_back({n1 + n2, std::sqrt(std::max(0.0, grad.dot(cl.spread * grad)))});
+  }
+  m_cluster_importance.assign(m_cluster_ids.size(), 0.0);
+  m_cluster_inv_share.assign(m_cluster_ids.size(), 1.0);
+  return m_cluster_ids.size();
+}
+
+void EllipsoidalConnection::set_cluster_importance(std::size_t i, double importance,
+                                                   double visible_share) {
+  m_cluster_importance[i] = importance;
+  m_cluster_inv_share[i] = visible_share > 0.0 ? 1.0 / visible_share : 1.0;
+}
+
+// The bins' cluster choices: weight = importance x the share of the cluster's (conservative)
+// range inside the bin, so every cluster that can hold area in a bin has a positive weight.
+void EllipsoidalConnection::build_cluster_choices() {
+  const int nb = m_k1 - m_k0 + 1;
+  const std::size_t nc = m_cluster_ids.size();
+  for (std::size_t i = 0; i < nc; ++i) {
+    if (!(m_cluster_importance[i] > 0.0)) continue;
+    for (int k = m_cluster_state[i].k_first; k <= m_cluster_state[i].k_last; ++k)
+      ++m_bin_cands[std::size_t(k - m_k0) + 1];
+  }
+  for (int k = 0; k < nb; ++k) m_bin_cands[k + 1] += m_bin_cands[k];
+  m_cands.resize(m_bin_cands[nb]);
+  m_fill.assign(m_bin_cands.begin(), m_bin_cands.end() - 1);
+  for (std::size_t i = 0; i < nc; ++i) {
+    if (!(m_cluster_importance[i] > 0.0)) continue;
+    const PathLengthRange& r = m_cluster_ranges[i];
+    const double inv_span = 1.0 / std::max(r.max - r.min, 1e-300);
+    const double mean = m_cluster_tau[i][0], sigma = m_cluster_tau[i][1];
+    const double inv_s = sigma > 0.0 ? 1.0 / (sigma * std::sqrt(2.0)) : 0.0;
+    const auto cdf = [&](double t) {
+      return sigma > 0.0 ? 0.5 * std::erfc((mean - t) * inv_s) : (t >= mean ? 1.0 : 0.0);
+    };
+    for (int k = m_cluster_state[i].k_first; k <= m_cluster_state[i].k_last; ++k) {
+      const double tau0 = std::max(0.0, m_t0 + k * m_dt), tau1 = m_t0 + (k + 1) * m_dt;
+      const double lo = std::max(tau0, r.min), hi = std::min(tau1, r.max);
+      const double len = std::max(0.0, hi - lo);
+      // The share of its area in the bin: a normal density around the centroid's path length,
+      // mixed with a uniform one over the box's range (positive wherever the box reaches).
+      const double share = kClusterUniformShare * len * inv_span +
+                           (1.0 - kClusterUniformShare) * (cdf(hi) - cdf(lo));
+      const double w = len > 0.0 ? m_cluster_importance[i] * share : 0.0;
+      m_cands[m_fill[std::size_t(k - m_k0)]++] = {std::uint32_t(i), w, 0.0};
+      m_bin_weight[std::size_t(k - m_k0)] += w;
+      m_bin_weight_all[std::size_t(k - m_k0)] += w * m_cluster_inv_share[i];
+    }
+  }
+  normalise_bins(m_bin_cands.data(), m_bin_weight.data(), nb);
+}
+
+// Cluster c's triangles that can reach the window, with the caller's importance and their tau
+// models, and their choices in each of the cluster's bins.
+void EllipsoidalConnection::open_cluster(std::size_t c) {
+  const ConnectionMesh::Cluster& cl = m_mesh.clusters[m_cluster_ids[c]];
+  const double lo = std::max(0.0, m_t0 + m_k0 * m_dt) - m_query.margin();
+  const double hi = m_t0 + (m_k1 + 1) * m_dt + m_query.margin();
+  const std::uint32_t first = std::uint32_t(m_ids.size());
+  for (std::uint32_t slot = cl.slot_begin; slot < cl.slot_end; ++slot) {
+    if (m_same_side_only) {
+      const Vec3& n = m_mesh.slot_normal[slot];
+      const Vec3& p0 = m_mesh.bvh.slot_triangle(slot).p0;
+      if (!(n.dot(m_foci.f1 - p0) * n.dot(m_foci.f2 - p0) > 0.0)) continue;
+    }
+    const std::uint32_t id = m_mesh.bvh.order()[slot];
+    const PathLengthRange r = m_query.triangle_range(id);
+    if (!r.meets(lo, hi)) continue;
+    add_triangle(slot, r);
+  }
+  ClusterState& st = m_cluster_state[c];
+  const int nb = st.k_last - st.k_first + 1;
+  st.bins = std::int32_t(m_open_bins.size());
+  m_open_bins.resize(m_open_bins.size() + std::size_t(nb) + 1);
+  m_scratch_weight.resize(std::size_t(2 * nb));
+  build_bins(first, std::uint32_t(m_ids.size()), st.k_first, st.k_last, &m_open_bins[st.bins],
+             m_scratch_weight.data(), m_scratch_weight.data() + nb);
+}
+
+void EllipsoidalConnection::add_triangle(std::uint32_t slot, const PathLengthRange& range) {
+  const std::uint32_t id = m_mesh.bvh.order()[slot];
+  m_ids.push_back(id);
+  m_ranges.push_back(range);
+  TriangleState ts;
+  const double inv_dt = 1.0 / m_dt;
+  ts.k_first = std::max(m_k0, int(std::floor((range.min - m_t0) * inv_dt)));
+  ts.k_last = std::min(m_k1, int(std::floor((range.max - m_t0) * inv_dt)));
+  m_tri.push_back(ts);
+  const TriangleImportance imp = m_triangle_importance(id);
+  const std::size_t i = m_ids.size() - 1;
+  // set_importance's triangle branch (m_clustered routes set_importance to the clusters).
+  TriangleState& t = m_tri[i];
+  t.importance = imp.importance;
+  t.inv_visible_share = imp.visible_share > 0.0 ? 1.0 / imp.visible_share : 1.0;
+  if (imp.fine_model && imp.importance > 0.0 && t.k_first <= t.k_last) model_tau(i);
+}
+
+bool EllipsoidalConnection::sample_clustered(int k, double u, double u_arc, ConnectionSample* out) {
+  const std::uint32_t c0 = bin_begin(k), c1 = bin_end(k);
+  if (c0 == c1) return false;
+  const std::uint32_t j =
+      std::uint32_t(std::upper_bound(m_cands.begin() + c0, m_cands.begin() + (c1 - 1), u,
+                                     [](double x, const Candidate& c) { return x < c.cdf; }) -
+                    m_cands.begin());
+  // Copies: opening the cluster appends to m_cands.
+  const double p = m_cands[j].p, c_lo = j > c0 ? m_cands[j - 1].cdf : 0.0;
+  const std::size_t c = m_cands[j].index;
+  if (!(p > 0.0)) return false;
+  if (m_cluster_state[c].bins < 0) open_cluster(c);
+  const ClusterState& st = m_cluster_state[c];
+  if (k < st.k_first || k > st.k_last) return false;
+  const std::size_t at = std::size_t(st.bins) + std::size_t(k - st.k_first);
+  // The number that picked the cluster, stretched over the cluster's own choice.
+  const double v = std::clamp((u - c_lo) / p, 0.0, std::nextafter(1.0, 0.0));
+  return sample_triangle(m_open_bins[at], m_open_bins[at + 1], k, v, u_arc, p, out);
+}
+
+}  // namespace ellipsis

@@ -1,0 +1,107 @@
+// The ellipsoidal connection's two-level choice (render/ellipsoidal_connection.h, "Two-level
+// choice"; docs/rendering.md, "Clusters"): the cut of the BVH, each cluster's area moments against
+// brute force, the estimate against the one-level choice per bin, and determinism.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+#include "ellipsis/geometry/bvh.h"
+#include "ellipsis/render/ellipsoidal_connection.h"
+#include "ellipsis/render/renderer.h"
+#include "ellipsis/scene/scene.h"
+#include "render/transient_stats.h"
+
+namespace ellipsis {
+namespace {
+
+using test::expect_same_mean;
+using test::parse;
+using test::replicate;
+
+// A tessellated sphere (20 x 4^t triangles) half hidden behind a quad, 2 x 2 scan.
+std::string sphere_scene(int tessellation, const std::string& render_keys, int grid = 2) {
+  return "scene: {objects: [{shape: sphere, size: [0.15], tessellation: " +
+         std::to_string(tessellation) +
+         ", position: [0, 0, 0.6]}, {shape: quad, size: [0.1, 0.1], position: [-0.08, 0, 0.35]}]}\n"
+         "capture: {grid: [" +
+         std::to_string(grid) + ", " + std::to_string(grid) +
+         "], extent: [0.6, 0.6]}\n"
+         "time: {bins: 48, bin_width: 0.01, start: 0.8}\nground_truth: {enabled: false}\n"
+         "render: {method: ellipsoidal, " +
+         render_keys + "}\n";
+}
+
+TEST(EllipsoidalClusters, CutCoversEveryTriangleOnceWithItsAreaMoments) {
+  const RenderConfig c = parse(sphere_scene(4, "samples: 1"));
+  const Scene scene = build_scene(c);
+  const PathLengthBvh bvh = PathLengthBvh::from_mesh(scene.vertices, scene.faces);
+  const ConnectionMesh mesh(bvh);
+  ASSERT_GT(mesh.clusters.size(), bvh.size() / ConnectionMesh::kClusterTriangles);
+  std::uint32_t next = 0;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const ConnectionMesh::Cluster& cl : mesh.clusters) {
+    ASSERT_EQ(cl.slot_begin, next);  // consecutive, in leaf order
+    ASSERT_GT(cl.slot_end, cl.slot_begin);
+    ASSERT_LE(cl.slot_end - cl.slot_begin, ConnectionMesh::kClusterTriangles);
+    next = cl.slot_end;
+    double area = 0, largest = 0;
+    for (std::uint32_t s = cl.slot_begin; s < cl.slot_end; ++s) {
+      const double a = mesh.area[bvh.order()[s]];
+      area += a;
+      largest = std::max(largest, a);
+      const Box3 tb = Box3::of(bvh.slot_triangle(s));  // inside the cluster's box
+      ASSERT_TRUE((tb.lo.array() >= cl.box.lo.array()).all());
+      ASSERT_TRUE((tb.hi.array() <= cl.box.hi.array()).all());
+    }
+    EXPECT_NEAR(cl.area, area, 1e-15);
+    EXPECT_EQ(mesh.area[cl.representative], largest);
+  }
+  EXPECT_EQ(next, bvh.size());
+  // Centroid and covariance of one cluster's area against area-uniform random points.
+  const ConnectionMesh::Cluster& cl = mesh.clusters[mesh.clusters.size() / 2];
+  std::vector<double> cdf;
+  for (std::uint32_t s = cl.slot_begin; s < cl.slot_end; ++s)
+    cdf.push_back((cdf.empty() ? 0.0 : cdf.back()) + mesh.area[bvh.order()[s]]);
+  const int n = 400000;
+  Vec3 mean = Vec3::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    const double pick = u(rng) * cdf.back();
+    const std::size_t t = std::size_t(std::lower_bound(cdf.begin(), cdf.end(), pick) - cdf.begin());
+    const Triangle& tri = bvh.slot_triangle(cl.slot_begin + std::uint32_t(t));
+    double a = u(rng), b = u(rng);
+    if (a + b > 1) a = 1 - a, b = 1 - b;
+    const Vec3 x = tri.p0 + a * (tri.p1 - tri.p0) + b * (tri.p2 - tri.p0);
+    mean += x / n;
+    second += (x - cl.centroid) * (x - cl.centroid).transpose() / n;
+  }
+  const double scale = cl.spread.trace();
+  ASSERT_GT(scale, 0.0);
+  EXPECT_LT((mean - cl.centroid).norm(), 0.01 * std::sqrt(scale));
+  EXPECT_LT((second - cl.spread).norm(), 0.01 * scale);  // ~1/sqrt(n) of it
+}
+
+// The two-level choice only moves the samples: per bin, the same mean as the one-level choice
+// (16 seeds each; tessellation 5, 20480 triangles; cluster_above 0 forces it).
+TEST(EllipsoidalClusters, AgreeWithTheOneLevelChoicePerBin) {
+  const RenderConfig two = parse(sphere_scene(5, "samples: 16, cluster_above: 0"));
+  const RenderConfig one = parse(sphere_scene(5, "samples: 16, cluster_above: 1000000000"));
+  for (int point : {0, 3}) {
+    const test::BinStats a = replicate(two, 16, point), b = replicate(one, 16, point);
+    expect_same_mean(a, b, "point " + std::to_string(point));
+  }
+}
+
+TEST(EllipsoidalClusters, DeterministicAcrossThreadCounts) {
+  const RenderConfig c = parse(sphere_scene(5, "samples: 4, cluster_above: 0", 4));
+  const std::vector<float> h1 = render(c, {1, false}).capture.H;
+  for (int threads : {2, 3}) EXPECT_TRUE(render(c, {threads, false}).capture.H == h1) << threads;
+  RenderConfig other = c;
+  other.render.seed = 7;
+  EXPECT_FALSE(render(other, {2, false}).capture.H == h1);
+}
+
+}  // namespace
+}  // namespace ellipsis
