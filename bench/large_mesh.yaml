@@ -1,8 +1,9 @@
 # Bench: cost against triangle count. A sphere of tessellation 7 (327680 triangles, radius
 # 0.25 m) behind a quad occluder (so visibility rays are needed), 8x8 scan, 64 bins of 2 cm.
-# At the estimators' speeds of the first measurement the path tracer is the cheaper way to a
-# low error here (the ellipsoidal sampler's cost grows with the triangles a bin meets), so it
-# computes the reference; its error is estimated and recorded like any other.
+# Above render.cluster_above triangles the ellipsoidal estimator chooses clusters first
+# (docs/rendering.md, "Clusters"). The path tracer computes the reference, so the ellipsoidal
+# curve is checked against an independent estimator; its error is estimated and recorded
+# like any other.
 scene:
   objects:
     - {shape: sphere, size: [0.25], tessellation: 7, position: [0.0, 0.0, 0.7], albedo: 0.8}
