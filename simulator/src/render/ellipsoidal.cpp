@@ -21,6 +21,9 @@
 //     n_k proportional to sigma_k minimises the sum of the bins' variances). On the bunny at
 //     8 samples: the same rel L2 as proportional, a 99.9th-percentile bin error 1.4 x lower
 //     (docs/rendering.md, "Sample allocation");
+//   - clusters (render.cluster_above): on large meshes a cluster of triangles is chosen first, by
+//     its representative triangle's importance for its whole area, and its triangles are set
+//     up when a sample first picks it (ellipsoidal_connection.h, "Two-level choice");
 //   - the visibility guide (render.guide_rays, visibility_guide.h): rays from coarse lattices of
 //     laser and sensor spots to every triangle's centroid scale the importance, floored at 5 %
 //     (50 % where a nearby anchor sees it), so hidden triangles are rarely picked (each sample's
@@ -157,26 +160,7 @@ class EllipsoidalEstimator final : public Estimator {
       const bool fine = ws > VisibilityGuide::kFloor && wl > VisibilityGuide::kFloor;
       return TriangleImportance{m_mesh.area[id] * proxy(id, l, s) * ws * wl, fine, ws * wl};
     };
-    // The opaque rule holds for the whole plane: l and s on opposite sides, no contribution
-    // (about half a closed mesh). Tested in the query, before the exact range: the candidates
-    // and their order are the same as when such triangles got importance 0.
-    if (m_clustered) {
-      // A cluster's importance: its representative's, for the cluster's whole area.
-      const std::size_t nc = conn.query_clusters(l.p, s.p, t0, dt, k0, k1, true, importance_of);
-      for (std::size_t i = 0; i < nc; ++i) {
-        const ConnectionMesh::Cluster& cl = m_mesh.clusters[conn.cluster(i)];
-        const TriangleImportance r = importance_of(cl.representative);
-        const double a = m_mesh.area[cl.representative];
-        conn.set_importance(i, a > 0.0 ? r.importance * (cl.area / a) : 0.0, true, r.visible_share);
-      }
-    } else {
-      const std::size_t nt = conn.query(l.p, s.p, t0, dt, k0, k1, /*same_side_only=*/true);
-      for (std::size_t i = 0; i < nt; ++i) {
-        const TriangleImportance r = importance_of(conn.triangle(i));
-        conn.set_importance(i, r.importance, r.fine_model, r.visible_share);
-      }
-    }
-    conn.build();
+    build_choice(conn, l, s, t0, dt, k0, k1, importance_of);
 
     // Samples: `samples` per bin on average, allocated by render.allocation (every bin with
     // signal keeps at least one sample, so each stays unbiased).
@@ -206,6 +190,33 @@ class EllipsoidalEstimator final : public Estimator {
       }
       row[k] += double(samples) / double(n) * sample_bin(sc, k, l, s, one_leg, n, rng);
     }
+  }
+
+  // The connection's choice for the pair (l, s): its triangles (or clusters, above
+  // render.cluster_above) and their weights in every bin of k0..k1.
+  template <class ImportanceOf>
+  void build_choice(EllipsoidalConnection& conn, const WallSpot& l, const WallSpot& s, double t0,
+                    double dt, int k0, int k1, const ImportanceOf& importance_of) const {
+    // The opaque rule holds for the whole plane: l and s on opposite sides, no contribution
+    // (about half a closed mesh). Tested in the query, before the exact range: the candidates
+    // and their order are the same as when such triangles got importance 0.
+    if (m_clustered) {
+      // A cluster's importance: its representative's, for the cluster's whole area.
+      const std::size_t nc = conn.query_clusters(l.p, s.p, t0, dt, k0, k1, true, importance_of);
+      for (std::size_t i = 0; i < nc; ++i) {
+        const ConnectionMesh::Cluster& cl = m_mesh.clusters[conn.cluster(i)];
+        const TriangleImportance r = importance_of(cl.representative);
+        const double a = m_mesh.area[cl.representative];
+        conn.set_importance(i, a > 0.0 ? r.importance * (cl.area / a) : 0.0, true, r.visible_share);
+      }
+    } else {
+      const std::size_t nt = conn.query(l.p, s.p, t0, dt, k0, k1, /*same_side_only=*/true);
+      for (std::size_t i = 0; i < nt; ++i) {
+        const TriangleImportance r = importance_of(conn.triangle(i));
+        conn.set_importance(i, r.importance, r.fine_model, r.visible_share);
+      }
+    }
+    conn.build();
   }
 
   // Bin k's share of the samples (render.allocation); > 0 exactly where bin k has candidates.
