@@ -95,8 +95,11 @@ std::size_t EllipsoidalConnection::query_clusters(
   const double hi = t0 + (k1 + 1) * dt + m_query.margin();
   const double inv_dt = 1.0 / dt;
   for (std::uint32_t c = 0; c < m_mesh.clusters.size(); ++c) {
-    // The box's range holds every triangle's exact range (conservative bounds).
-    const PathLengthRange r = path_length_bounds_fast(f1, f2, m_mesh.clusters[c].box);
+    // The box's range holds every triangle's exact range (conservative bounds), widened by the
+    // query's rounding margin as the one-level query's test is.
+    PathLengthRange r = path_length_bounds_fast(f1, f2, m_mesh.clusters[c].box);
+    r.min -= m_query.margin();
+    r.max += m_query.margin();
     if (!r.meets(lo, hi)) continue;
     m_cluster_ids.push_back(c);
     m_cluster_ranges.push_back(r);
