@@ -34,8 +34,8 @@ void write_huge_header(const fs::path& path) {
   const hsize_t one = 1;
   const int t_sx_sy = 1;
   const hid_t s1 = H5Screate_simple(1, &one, nullptr);
-  const hid_t d = H5Dcreate2(file, "H_format", H5T_STD_I32LE, s1, H5P_DEFAULT, H5P_DEFAULT,
-                             H5P_DEFAULT);
+  const hid_t d =
+      H5Dcreate2(file, "H_format", H5T_STD_I32LE, s1, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   H5Dwrite(d, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, &t_sx_sy);
   H5Dclose(d);
   H5Sclose(s1);
@@ -51,7 +51,9 @@ TEST_F(CliLimits, HeaderClaimingAHugeHIsRefusedBeforeReading) {
         run_ellipsis(cmd + " '" + cap.string() + "'" + (cmd == "reconstruct" ? " --quiet" : ""));
     EXPECT_EQ(r.status, 2) << cmd << ": " << r.err;
     EXPECT_NE(r.err.find(cap.string()), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("512 GiB"), std::string::npos) << r.err;  // stored + in memory
+    // H stored and in memory (2 x 256 GiB) and the sensor grid (768 MiB of positions, normals)
+    EXPECT_NE(r.err.find("513 GiB"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("sensor grid 4096 x 4096"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("(4096, 4096, 4096)"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("memory budget"), std::string::npos) << r.err;
     EXPECT_EQ(r.err.find("bad_alloc"), std::string::npos) << r.err;

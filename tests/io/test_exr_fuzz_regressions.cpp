@@ -1,7 +1,8 @@
 // Regressions found by fuzz/fuzz_exr (docs/reliability.md "Fuzzing"): EXR headers whose sizes
 // made OpenEXR allocate (and ASan clear) gigabytes before reading anything are refused by the
 // header check in read_exr (simulator/src/io/exr_file.cpp, check_exr_header), quickly, with the
-// file named, before OpenEXR opens the file.
+// file named, before OpenEXR opens the file; a streak set is sized as a capture before one is
+// allocated.
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
@@ -13,6 +14,7 @@
 #include <string>
 
 #include "ellipsis/core/error.h"
+#include "ellipsis/io/capture_format.h"
 #include "ellipsis/io/exr_file.h"
 #include "io_test_util.h"
 
@@ -88,6 +90,27 @@ TEST_F(ExrFuzzRegression, FixedSizeAttributeWithAnotherSizeIsRefused) {
   // its parse of the rest of the header then meets an attribute of garbage size.
   expect_quick_refusal(kData / "exr_double_attribute_of_30_bytes.exr",
                        "'ellipsis_sensor_z' of type double claims 30 bytes; that type has 8");
+}
+
+TEST_F(ExrFuzzRegression, StreakSetWhoseFirstFrameClaimsAHugeScanIsRefusedBeforeAllocating) {
+  // The fuzzer's reproducer (fuzz_exr, 2026-12-18; libFuzzer's out-of-memory): a frame_0.exr
+  // whose data window is millions of pixels wide and one bin tall. The image itself fits the
+  // budget, but the capture it describes (a position and a normal per scan point, 48 bytes,
+  // against 4 for its one bin of H) was allocated unchecked: 800 MB.
+  setenv("ELLIPSIS_MEMORY_BUDGET", "256M", 1);
+  fs::create_directories(dir() / "streaks");
+  fs::copy_file(kData / "exr_streak_claims_wide_grid.exr", dir() / "streaks/frame_0.exr");
+  const fs::path frame = dir() / "streaks/frame_0.exr";
+  try {
+    (void)read_capture(dir() / "streaks", {});
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(frame.string()), std::string::npos) << msg;
+    EXPECT_NE(msg.find("reading this streak set"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("sensor grid"), std::string::npos) << msg;
+  }
+  unsetenv("ELLIPSIS_MEMORY_BUDGET");
 }
 
 TEST_F(ExrFuzzRegression, UnmodifiedFileStillReads) {

@@ -1,14 +1,23 @@
 #include "ellipsis/io/capture.h"
 
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "ellipsis/core/memory_budget.h"
+
 #include "ellipsis/core/error.h"
 
 namespace ellipsis {
 
 const char* to_string(CaptureMode mode) {
   switch (mode) {
-    case CaptureMode::Confocal: return "confocal";
-    case CaptureMode::Single: return "single";
-    case CaptureMode::Exhaustive: return "exhaustive";
+    case CaptureMode::Confocal:
+      return "confocal";
+    case CaptureMode::Single:
+      return "single";
+    case CaptureMode::Exhaustive:
+      return "exhaustive";
   }
   return "?";
 }
@@ -17,6 +26,23 @@ double Capture::device_legs(std::size_t p) const {
   const Vec3& s = grid_xyz[sensor_of_pair(p)];
   const Vec3& l = confocal() ? s : laser_grid_xyz[laser_of_pair(p)];
   return ellipsis::device_legs(laser_xyz, l, s, sensor_xyz);
+}
+
+void add_capture_arrays(MemoryEstimate& need, CaptureMode mode, long long laser_nx,
+                        long long laser_ny, long long nx, long long ny, long long bins) {
+  const auto u = [](long long v) { return std::uint64_t(std::max(0LL, v)); };
+  const std::uint64_t grid = 2 * sizeof(Vec3);  // a position and a normal per spot
+  need.add(fmt::format("sensor grid {} x {} (positions, normals)", nx, ny),
+           buffer_bytes({u(nx), u(ny)}, grid));
+  if (mode == CaptureMode::Exhaustive) {
+    need.add(fmt::format("laser grid {} x {}", laser_nx, laser_ny),
+             buffer_bytes({u(laser_nx), u(laser_ny)}, grid));
+    need.add(fmt::format("H {} x {} x {} x {} x {} float32", laser_nx, laser_ny, nx, ny, bins),
+             buffer_bytes({u(laser_nx), u(laser_ny), u(nx), u(ny), u(bins)}, sizeof(float)));
+  } else {
+    need.add(fmt::format("H {} x {} x {} float32", nx, ny, bins),
+             buffer_bytes({u(nx), u(ny), u(bins)}, sizeof(float)));
+  }
 }
 
 void Capture::resize(int nx_, int ny_, int bins_) {

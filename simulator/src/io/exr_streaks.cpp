@@ -10,6 +10,7 @@
 
 #include "capture_formats.h"
 #include "ellipsis/core/error.h"
+#include "ellipsis/core/memory_budget.h"
 #include "ellipsis/io/atomic_file.h"
 #include "ellipsis/io/exr_file.h"
 
@@ -167,6 +168,14 @@ Capture read_exr_streaks(const std::filesystem::path& dir, const CaptureReadOpti
 
   const int nx = first.width, bins = first.height, ny = int(frames.size());
   const std::string mode = first.texts.count(kMode) ? first.texts.at(kMode) : "confocal";
+  // Sized before anything is allocated: the first frame's width claims the scan's rows.
+  MemoryEstimate need;
+  add_capture_arrays(need, mode == "single" ? CaptureMode::Single : CaptureMode::Confocal, 1, 1, nx,
+                     ny, bins);
+  require_memory(need, "reading this streak set",
+                 "its first frame's header claims more than this machine can hold (set "
+                 "ELLIPSIS_MEMORY_BUDGET to allow it)",
+                 SourceLocation{frames.front().second.string()});
   Capture c;
   if (mode == "single")
     c.resize(CaptureMode::Single, 1, 1, nx, ny, bins);

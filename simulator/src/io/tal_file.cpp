@@ -21,8 +21,8 @@
 #include "ellipsis/core/memory_budget.h"
 #include "ellipsis/io/capture_file.h"
 #include "ellipsis/io/capture_stream.h"
-#include "ellipsis/io/scene_info.h"
 #include "ellipsis/io/hdf5_file.h"
+#include "ellipsis/io/scene_info.h"
 #include "tal_layout.h"
 
 namespace ellipsis {
@@ -105,8 +105,15 @@ Capture read_tal_capture(const std::filesystem::path& path) {
   {
     const std::uint64_t bytes = buffer_bytes({hs.count()}, sizeof(float));
     MemoryEstimate need;
-    need.add(fmt::format("H {} float32 as stored", hs.str()), bytes)
-        .add("H in memory (pair, t)", bytes);
+    need.add(fmt::format("H {} float32 as stored", hs.str()), bytes);
+    // The capture it fills: H again (pair, t) and the grids' positions and normals.
+    const long long t = (long long)hs.dims[0], sx = (long long)hs.dims[rank - 2],
+                    sy = (long long)hs.dims[rank - 1];
+    if (exhaustive)
+      add_capture_arrays(need, CaptureMode::Exhaustive, (long long)hs.dims[1],
+                         (long long)hs.dims[2], sx, sy, t);
+    else
+      add_capture_arrays(need, CaptureMode::Confocal, sx, sy, sx, sy, t);
     require_memory(need, "reading this capture",
                    "the file's header claims more than this machine can hold (set "
                    "ELLIPSIS_MEMORY_BUDGET to allow it)",

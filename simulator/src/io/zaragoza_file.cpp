@@ -30,8 +30,8 @@
 #include "ellipsis/core/error.h"
 #include "ellipsis/core/memory_budget.h"
 #include "ellipsis/io/atomic_file.h"
-#include "ellipsis/io/capture_file.h"
 #include "ellipsis/io/bin_shift.h"
+#include "ellipsis/io/capture_file.h"
 #include "ellipsis/io/hdf5_file.h"
 
 namespace ellipsis {
@@ -229,11 +229,10 @@ Capture read_zaragoza_capture(const std::filesystem::path& path) {
 
   // Sized before anything is allocated: a header may claim any data (docs/reliability.md).
   MemoryEstimate need;
-  need.add(fmt::format("H {} x {} x {} float32", nx, ny, bins),
-           buffer_bytes({std::uint64_t(nx), std::uint64_t(ny), std::uint64_t(bins)}, 4))
-      .add("one slab of data", data_matlab ? buffer_bytes({d.dims[2], d.dims[3], d.dims[4]}, 4)
-                                           : buffer_bytes({d.dims[1], d.dims[2], d.dims[3],
-                                                           d.dims[4]}, 4));
+  add_capture_arrays(need, CaptureMode::Confocal, nx, ny, nx, ny, bins);
+  need.add("one slab of data", data_matlab
+                                   ? buffer_bytes({d.dims[2], d.dims[3], d.dims[4]}, 4)
+                                   : buffer_bytes({d.dims[1], d.dims[2], d.dims[3], d.dims[4]}, 4));
   require_memory(need, "reading this capture",
                  "the file's header claims more than this machine can hold (set "
                  "ELLIPSIS_MEMORY_BUDGET to allow it)",
@@ -390,7 +389,8 @@ std::vector<const float*> bounce_slices(const Capture& c, const CaptureOrders& o
   }
   const int last = orders.first + int(orders.H.size()) - 1;
   if (orders.first < 3)
-    throw RuntimeError(fmt::format("{}: path orders start at 3, not {}", path.string(), orders.first));
+    throw RuntimeError(
+        fmt::format("{}: path orders start at 3, not {}", path.string(), orders.first));
   if (!c.confocal() && last - 2 >= int(kBounceSlices))
     throw RuntimeError(fmt::format(
         "{}: the rank-7 Zaragoza layout holds orders up to {} ({} bounce slices, the length tal "

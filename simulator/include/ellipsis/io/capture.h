@@ -30,25 +30,25 @@ const char* to_string(CaptureMode mode);  // "confocal", "single", "exhaustive"
 
 struct Capture {
   CaptureMode mode = CaptureMode::Confocal;
-  int nx = 0;    // sensor spots along x (tal Sx)
-  int ny = 0;    // sensor spots along y (tal Sy)
-  int laser_nx = 0;  // laser spots along x (tal Lx): confocal = nx, single = 1
-  int laser_ny = 0;  // laser spots along y (tal Ly): confocal = ny, single = 1
-  int bins = 0;  // time bins (tal T)
+  int nx = 0;            // sensor spots along x (tal Sx)
+  int ny = 0;            // sensor spots along y (tal Sy)
+  int laser_nx = 0;      // laser spots along x (tal Lx): confocal = nx, single = 1
+  int laser_ny = 0;      // laser spots along y (tal Ly): confocal = ny, single = 1
+  int bins = 0;          // time bins (tal T)
   double delta_t = 0.0;  // bin width, metres of optical path
   double t_start = 0.0;  // start of bin 0, metres
   // True when times include |laser_xyz - l| + |s - sensor_xyz| (tal's
   // t_accounts_first_and_last_bounces; Zaragoza data always do).
   bool t_accounts_first_and_last_bounces = false;
 
-  Vec3 laser_xyz = Vec3::Zero();   // device positions (not their spots)
+  Vec3 laser_xyz = Vec3::Zero();  // device positions (not their spots)
   Vec3 sensor_xyz = Vec3::Zero();
   std::vector<Vec3> grid_xyz;      // sensor spots, index ix * ny + iy
   std::vector<Vec3> grid_normals;  // wall normals there
   // Laser spots, index lx * laser_ny + ly: confocal, a copy of the sensor grid; single, one.
   std::vector<Vec3> laser_grid_xyz;
   std::vector<Vec3> laser_grid_normals;
-  std::vector<float> H;            // pairs() * bins, layout above
+  std::vector<float> H;  // pairs() * bins, layout above
 
   std::string scene_info;     // YAML: resolved config, version, seed, timings (may be empty)
   std::string source_format;  // "ellipsis", "zaragoza", "stanford": set by the readers
@@ -63,9 +63,12 @@ struct Capture {
   // Laser and sensor spot indices of pair p.
   std::size_t laser_of_pair(std::size_t p) const {
     switch (mode) {
-      case CaptureMode::Confocal: return p;
-      case CaptureMode::Single: return 0;
-      case CaptureMode::Exhaustive: return p / sensor_points();
+      case CaptureMode::Confocal:
+        return p;
+      case CaptureMode::Single:
+        return 0;
+      case CaptureMode::Exhaustive:
+        return p / sensor_points();
     }
     return 0;
   }
@@ -105,5 +108,12 @@ inline double device_legs(const Vec3& laser_device, const Vec3& laser_spot, cons
 void set_planar_grid(Capture& capture, double extent_x, double extent_y);
 // The laser grid of an exhaustive capture, the same rule over its own extent.
 void set_planar_laser_grid(Capture& capture, double extent_x, double extent_y);
+
+class MemoryEstimate;
+// Adds the arrays Capture::resize(mode, laser_nx, laser_ny, nx, ny, bins) allocates (the grids'
+// positions and normals, H) to `need`: a reader sizes a capture from a header before it resizes
+// one (core/memory_budget.h). Sizes saturate: any header is safe to pass.
+void add_capture_arrays(MemoryEstimate& need, CaptureMode mode, long long laser_nx,
+                        long long laser_ny, long long nx, long long ny, long long bins);
 
 }  // namespace ellipsis
