@@ -89,6 +89,13 @@ double EllipsoidalConnection::Tent::inverse(double u) const {
 EllipsoidalConnection::EllipsoidalConnection(const ConnectionMesh& mesh)
     : m_mesh(mesh), m_query(mesh.bvh) {}
 
+// The opaque rule: f1 and f2 strictly on one side of the plane of the triangle in `slot`.
+bool EllipsoidalConnection::foci_on_one_side(std::uint32_t slot) const {
+  const Vec3& n = m_mesh.slot_normal[slot];
+  const Vec3& p0 = m_mesh.bvh.slot_triangle(slot).p0;
+  return n.dot(m_foci.f1 - p0) * n.dot(m_foci.f2 - p0) > 0.0;
+}
+
 void EllipsoidalConnection::begin_window(const Vec3& f1, const Vec3& f2, double t0, double dt,
                                          int k0, int k1) {
   m_foci = Foci(f1, f2);
@@ -110,11 +117,8 @@ std::size_t EllipsoidalConnection::query(const Vec3& f1, const Vec3& f2, double 
   if (k0 > k1) return 0;
   const double tau0 = std::max(0.0, t0 + k0 * dt), tau1 = t0 + (k1 + 1) * dt;
   if (same_side_only) {
-    m_query.query_slots(tau0, tau1, &m_ids, &m_ranges, [&](std::uint32_t slot) {
-      const Vec3& n = m_mesh.slot_normal[slot];
-      const Vec3& p0 = m_mesh.bvh.slot_triangle(slot).p0;
-      return n.dot(f1 - p0) * n.dot(f2 - p0) > 0.0;
-    });
+    m_query.query_slots(tau0, tau1, &m_ids, &m_ranges,
+                        [&](std::uint32_t slot) { return foci_on_one_side(slot); });
   } else {
     m_query.query_slots(tau0, tau1, &m_ids, &m_ranges, [](std::uint32_t) { return true; });
   }
@@ -130,10 +134,14 @@ std::size_t EllipsoidalConnection::query(const Vec3& f1, const Vec3& f2, double 
 
 void EllipsoidalConnection::set_importance(std::size_t i, double importance, bool fine_model,
                                            double visible_share) {
-  if (m_clustered) {
+  if (m_clustered)
     set_cluster_importance(i, importance, visible_share);
-    return;
-  }
+  else
+    set_triangle_importance(i, importance, fine_model, visible_share);
+}
+
+void EllipsoidalConnection::set_triangle_importance(std::size_t i, double importance,
+                                                    bool fine_model, double visible_share) {
   TriangleState& ts = m_tri[i];
   ts.importance = importance;
   ts.inv_visible_share = visible_share > 0.0 ? 1.0 / visible_share : 1.0;
@@ -311,15 +319,19 @@ bool EllipsoidalConnection::sample(int k, double u, double u_arc, ConnectionSamp
   return sample_triangle(bin_begin(k), bin_end(k), k, u, u_arc, 1.0, out);
 }
 
+// The candidate of [c0, c1) (c0 < c1) whose CDF interval holds u.
+std::uint32_t EllipsoidalConnection::pick(std::uint32_t c0, std::uint32_t c1, double u) const {
+  return std::uint32_t(std::upper_bound(m_cands.begin() + c0, m_cands.begin() + (c1 - 1), u,
+                                        [](double x, const Candidate& c) { return x < c.cdf; }) -
+                       m_cands.begin());
+}
+
 // One sample among the candidates [c0, c1) of bin k, u in [0, 1) over their CDF; p_outer is the
 // probability of having come to this list (a cluster's, or 1).
 bool EllipsoidalConnection::sample_triangle(std::uint32_t c0, std::uint32_t c1, int k, double u,
                                             double u_arc, double p_outer, ConnectionSample* out) {
   if (c0 == c1) return false;
-  const std::uint32_t j =
-      std::uint32_t(std::upper_bound(m_cands.begin() + c0, m_cands.begin() + (c1 - 1), u,
-                                     [](double x, const Candidate& c) { return x < c.cdf; }) -
-                    m_cands.begin());
+  const std::uint32_t j = pick(c0, c1, u);
   const Candidate& c = m_cands[j];
   if (!(c.p > 0.0))
     return false;  // a list whose weights are all 0 (a cluster's bin it only touches)

@@ -174,11 +174,7 @@ void EllipsoidalConnection::open_cluster(std::size_t c) {
   const double hi = m_t0 + (m_k1 + 1) * m_dt + m_query.margin();
   const std::uint32_t first = std::uint32_t(m_ids.size());
   for (std::uint32_t slot = cl.slot_begin; slot < cl.slot_end; ++slot) {
-    if (m_same_side_only) {
-      const Vec3& n = m_mesh.slot_normal[slot];
-      const Vec3& p0 = m_mesh.bvh.slot_triangle(slot).p0;
-      if (!(n.dot(m_foci.f1 - p0) * n.dot(m_foci.f2 - p0) > 0.0)) continue;
-    }
+    if (m_same_side_only && !foci_on_one_side(slot)) continue;
     const std::uint32_t id = m_mesh.bvh.order()[slot];
     const PathLengthRange r = m_query.triangle_range(id);
     if (!r.meets(lo, hi)) continue;
@@ -203,21 +199,13 @@ void EllipsoidalConnection::add_triangle(std::uint32_t slot, const PathLengthRan
   ts.k_last = std::min(m_k1, int(std::floor((range.max - m_t0) * inv_dt)));
   m_tri.push_back(ts);
   const TriangleImportance imp = m_triangle_importance(id);
-  const std::size_t i = m_ids.size() - 1;
-  // set_importance's triangle branch (m_clustered routes set_importance to the clusters).
-  TriangleState& t = m_tri[i];
-  t.importance = imp.importance;
-  t.inv_visible_share = imp.visible_share > 0.0 ? 1.0 / imp.visible_share : 1.0;
-  if (imp.fine_model && imp.importance > 0.0 && t.k_first <= t.k_last) model_tau(i);
+  set_triangle_importance(m_ids.size() - 1, imp.importance, imp.fine_model, imp.visible_share);
 }
 
 bool EllipsoidalConnection::sample_clustered(int k, double u, double u_arc, ConnectionSample* out) {
   const std::uint32_t c0 = bin_begin(k), c1 = bin_end(k);
   if (c0 == c1) return false;
-  const std::uint32_t j =
-      std::uint32_t(std::upper_bound(m_cands.begin() + c0, m_cands.begin() + (c1 - 1), u,
-                                     [](double x, const Candidate& c) { return x < c.cdf; }) -
-                    m_cands.begin());
+  const std::uint32_t j = pick(c0, c1, u);
   // Copies: opening the cluster appends to m_cands.
   const double p = m_cands[j].p, c_lo = j > c0 ? m_cands[j - 1].cdf : 0.0;
   const std::size_t c = m_cands[j].index;

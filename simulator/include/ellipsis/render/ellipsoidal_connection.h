@@ -167,6 +167,10 @@ class EllipsoidalConnection {
   };
 
   void model_tau(std::size_t i);
+  void set_triangle_importance(std::size_t i, double importance, bool fine_model,
+                               double visible_share);
+  bool foci_on_one_side(std::uint32_t slot) const;
+  std::uint32_t pick(std::uint32_t c0, std::uint32_t c1, double u) const;
   struct ClusterState {
     std::int32_t bins = -1;  // once open: its per-bin offsets in m_open_bins (k_first..k_last+1)
     int k_first = 0, k_last = -1;
