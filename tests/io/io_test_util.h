@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <random>
 #include <set>
 #include <string>
@@ -104,6 +105,18 @@ void expect_input_error(F&& f, const std::filesystem::path& file, const std::str
     const std::string msg = e.what();
     EXPECT_NE(msg.find(file.string()), std::string::npos) << msg;
     EXPECT_NE(msg.find(what), std::string::npos) << msg;
+  }
+}
+
+// read() must throw an InputError whose message holds every one of `needles`.
+template <class Read>
+void expect_input_error(Read&& read, std::initializer_list<std::string> needles) {
+  try {
+    read();
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    for (const std::string& n : needles) EXPECT_NE(msg.find(n), std::string::npos) << msg;
   }
 }
 

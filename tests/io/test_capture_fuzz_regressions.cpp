@@ -24,8 +24,8 @@ void set_double(const std::filesystem::path& p, const std::string& key, double v
   const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   H5Ldelete(f, key.c_str(), H5P_DEFAULT);
   const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t d = H5Dcreate2(f, key.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT,
-                             H5P_DEFAULT);
+  const hid_t d =
+      H5Dcreate2(f, key.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value);
   H5Dclose(d);
   H5Sclose(space);
@@ -33,15 +33,8 @@ void set_double(const std::filesystem::path& p, const std::string& key, double v
 }
 
 void expect_refused(const std::filesystem::path& p, const std::string& key) {
-  try {
-    (void)read_capture(p);
-    FAIL() << "expected an InputError for " << key;
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
-    EXPECT_NE(msg.find(key), std::string::npos) << msg;
-    EXPECT_NE(msg.find("not an integer format code"), std::string::npos) << msg;
-  }
+  test::expect_input_error([&] { (void)read_capture(p); },
+                           {p.string(), key, "not an integer format code"});
 }
 
 TEST_F(CaptureFuzzRegression, FormatCodesOutsideIntAreInputErrors) {

@@ -30,14 +30,7 @@ constexpr double kQuickSeconds = 1.0;
 
 void expect_quick_refusal(const fs::path& path, const std::string& needle) {
   const auto t0 = std::chrono::steady_clock::now();
-  try {
-    (void)read_exr(path);
-    FAIL() << "expected an InputError for " << path;
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find(path.string()), std::string::npos) << msg;
-    EXPECT_NE(msg.find(needle), std::string::npos) << msg;
-  }
+  test::expect_input_error([&] { (void)read_exr(path); }, {path.string(), needle});
   const std::chrono::duration<double> took = std::chrono::steady_clock::now() - t0;
   EXPECT_LT(took.count(), kQuickSeconds);
 }
@@ -101,15 +94,8 @@ TEST_F(ExrFuzzRegression, StreakSetWhoseFirstFrameClaimsAHugeScanIsRefusedBefore
   fs::create_directories(dir() / "streaks");
   fs::copy_file(kData / "exr_streak_claims_wide_grid.exr", dir() / "streaks/frame_0.exr");
   const fs::path frame = dir() / "streaks/frame_0.exr";
-  try {
-    (void)read_capture(dir() / "streaks", {});
-    FAIL() << "expected an InputError";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find(frame.string()), std::string::npos) << msg;
-    EXPECT_NE(msg.find("reading this streak set"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("sensor grid"), std::string::npos) << msg;
-  }
+  test::expect_input_error([&] { (void)read_capture(dir() / "streaks", {}); },
+                           {frame.string(), "reading this streak set", "sensor grid"});
   unsetenv("ELLIPSIS_MEMORY_BUDGET");
 }
 
