@@ -48,8 +48,7 @@ BenchRun run_rung(const BenchConfig& config, const BenchLadder& ladder, const Ru
       c.render.samples = (long long)rung.budget;
       c.render.time_budget = 0;
     } else {
-      c.render.samples = ladder.pass_samples;
-      c.render.time_budget = rung.budget;
+      c.render.time_budget = rung.budget;  // fitted passes: render.samples does not limit it
     }
     c.render.seed = 1 + (unsigned long long)r + 1000ULL * (unsigned long long)rung_index;
     c.ground_truth.enabled = false;

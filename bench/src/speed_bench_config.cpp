@@ -6,9 +6,7 @@
 //       pathtrace: [64, 128, ..., 4096]  #   default: doubling 64 .. 4096 (7 rungs)
 //       ellipsoidal: [1, 2, ..., 64]     #   default: doubling 1 .. 64 (7 rungs)
 //     time_ladder:                       # optional extra rungs by render.time_budget (s)
-//       pathtrace: [0.5, 1, 2]
-//     pass_samples:                      # render.samples per pass of a time-budget rung
-//       pathtrace: 64                    #   default: the method's first sample rung
+//       pathtrace: [0.5, 1, 2]           #   (fitted passes: render/pass_schedule.h)
 //     reference:
 //       method: ellipsoidal              # the lower-variance estimator (default ellipsoidal)
 //       samples: 0                       # total over its two halves; 0 = 8 x its top rung
@@ -92,11 +90,9 @@ BenchSettings parse_bench_settings(const ConfigNode& bench) {
     }
   }
 
-  const ConfigNode ladder = bench.child("ladder"), tl = bench.child("time_ladder"),
-                   ps = bench.child("pass_samples");
+  const ConfigNode ladder = bench.child("ladder"), tl = bench.child("time_ladder");
   check_method_map(ladder, methods);
   check_method_map(tl, methods);
-  check_method_map(ps, methods);
   for (const std::string& m : methods) {
     BenchLadder l;
     l.method = m;
@@ -115,8 +111,6 @@ BenchSettings parse_bench_settings(const ConfigNode& bench) {
       for (double t : l.time_budgets)
         if (t > 1e5) tn.fail("time budgets must be <= 1e5 s");
     }
-    l.pass_samples = ps.get_int(
-        key, l.samples.empty() ? default_ladder(m).front() : l.samples.front(), 1, 1LL << 40);
     s.ladders.push_back(std::move(l));
   }
 

@@ -12,7 +12,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
-#include "ellipsis/render/pass_schedule.h"
 #include "ellipsis/core/error.h"
 #include "ellipsis/render/estimator.h"
 #include "ellipsis/bench/speed_bench.h"
@@ -131,7 +130,6 @@ time: {bins: 32, bin_width: 0.02, start: 0.9}
   EXPECT_EQ(c.bench.ladders[0].method, kDefaultReferenceMethod);
   EXPECT_EQ(c.bench.ladders[0].samples, (std::vector<long long>{1, 2, 4}));
   EXPECT_EQ(c.bench.ladders[1].time_budgets, (std::vector<double>{0.05}));
-  EXPECT_EQ(c.bench.ladders[1].pass_samples, 8);
   EXPECT_EQ(c.bench.reference_method, kDefaultReferenceMethod);
   EXPECT_EQ(c.bench.reference_samples, 64);
   EXPECT_EQ(c.bench.repeats, 3);
@@ -256,8 +254,6 @@ TEST(SpeedBenchSmoke, TinySceneWritesCsvPlotAndSummary) {
 
   const auto rows = read_csv(d / "out" / "results.csv");
   ASSERT_EQ(rows.size(), 8u);  // header + 3 + 1 (time rung) + 3
-  const PassSchedule schedule(16, std::size_t(c.render.capture.grid[0] * c.render.capture.grid[1]),
-                              true);
   const std::vector<std::string> head{"method", "budget", "seconds", "samples", "rel_l2_error",
                                       "max_bin_error", "budget_kind"};
   ASSERT_GE(rows[0].size(), head.size());
@@ -275,15 +271,11 @@ TEST(SpeedBenchSmoke, TinySceneWritesCsvPlotAndSummary) {
       errors[rows[r][0]].push_back(std::stod(rows[r][4]));
       EXPECT_EQ(samples, std::llround(std::stod(rows[r][1])));
     } else {
-      // A time rung renders growing passes of at most the first sample rung (16) until
-      // 0.02 s are spent (render/pass_schedule.h): its samples are a total of that schedule.
+      // A time rung renders passes fitted to its 0.02 s (render/pass_schedule.h): it ends
+      // within one unit of the budget (50 ms for the threads to see it), every pair sampled.
       EXPECT_EQ(rows[r][6], "seconds");
       EXPECT_GT(samples, 0);
-      bool on_schedule = false;
-      for (std::uint64_t p = 1; p < 100000 && !on_schedule; ++p)
-        on_schedule = schedule.total(p) == samples;
-      EXPECT_TRUE(on_schedule) << samples;
-      EXPECT_GE(std::stod(rows[r][2]), 0.02);
+      EXPECT_LE(std::stod(rows[r][2]), 1.1 * 0.02 + 0.05);
     }
   }
   ASSERT_EQ(budgets.size(), 3u);

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "ellipsis/render/pass_schedule.h"
 #include "ellipsis/render/renderer.h"
 
 namespace ellipsis {
@@ -103,18 +102,20 @@ TEST(Render, DeterministicAcrossThreadCounts) {
   EXPECT_FALSE(render(c2, {2, false}).capture.H == one.capture.H);
 }
 
-TEST(Render, TimeBudgetRunsProgressivePasses) {
+TEST(Render, TimeBudgetRunsFittedPasses) {
   RenderConfig c = parse(
       "scene: {objects: [{shape: quad, size: [0.5, 0.5], position: [0, 0, 0.5]}]}\n"
       "capture: {grid: [4, 4]}\ntime: {bins: 64, bin_width: 0.05}\n"
       "render: {method: pathtrace, samples: 100, time_budget: 0.2}\nground_truth: {enabled: false}\n");
   const RenderResult r = render(c, {});
-  EXPECT_GT(r.stats.passes, 1);
-  // Passes of 1, 2, 4, 8, 15, ... samples (16 blocks: 80 % growth), capped at 100
-  // (render/pass_schedule.h).
-  const PassSchedule schedule(100, 16, true);
-  EXPECT_EQ(r.stats.samples_per_point, schedule.total(std::uint64_t(r.stats.passes)));
-  EXPECT_GE(r.stats.seconds_render, 0.2);
+  // Passes fitted to the budget (render/pass_schedule.h): render.samples does not limit them,
+  // and a 1-sample pass of 16 pairs takes microseconds.
+  ASSERT_FALSE(r.stats.pass_samples.empty());
+  EXPECT_GT(r.stats.samples_per_point, 100);
+  long long sum = 0;
+  for (long long s : r.stats.pass_samples) sum += s;
+  EXPECT_LE(r.stats.samples_per_point, sum);
+  EXPECT_LE(r.stats.seconds_render, 0.2 * 1.1 + 0.05);
 }
 
 TEST(GroundTruth, DepthAndNormalOfATiltedQuad) {

@@ -4,6 +4,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -59,6 +60,55 @@ std::vector<PairBlock> slab_blocks(const CaptureGeometry& g, std::size_t first, 
   return blocks;
 }
 
+// The pilot of a budgeted render (render/pass_schedule.h): a spread subset of a slab's blocks,
+// rendered into scratch rows that are thrown away, its seconds scaled to the whole slab. One
+// block in kPilotShare, at most kPilotBlocks: ~1.6 % of the bunny's 4096 pairs, so the three
+// pilot runs cost about 5 % of one pass of 1 and 8 samples.
+class Pilot {
+ public:
+  static constexpr std::size_t kPilotShare = 16, kPilotBlocks = 64;
+  // Its own random numbers (what it renders is discarded; the seed only keeps it reproducible).
+  static constexpr std::uint64_t kPilotSeedXor = 0x9e3779b97f4a7c15ULL;
+
+  Pilot(const std::vector<PairBlock>& blocks, std::size_t row_doubles) {
+    const std::size_t nb = blocks.size();
+    const std::size_t n = std::clamp<std::size_t>(nb / kPilotShare, 1, kPilotBlocks);
+    // Golden-ratio steps over the block index spread the subset over a scan's rows and columns.
+    std::vector<char> taken(nb, 0);
+    std::size_t total = 0, pilot = 0;
+    for (const PairBlock& b : blocks) total += b.count;
+    for (std::size_t i = 0; m_blocks.size() < n; ++i) {
+      const double g = std::fmod(0.5 + double(i) * 0.6180339887498949, 1.0);
+      const std::size_t b = std::min(nb - 1, std::size_t(g * double(nb)));
+      if (taken[b]) continue;
+      taken[b] = 1;
+      m_blocks.push_back(blocks[b]);
+      m_offset.push_back(pilot * row_doubles);
+      pilot += blocks[b].count;
+    }
+    m_scale = double(total) / double(std::max<std::size_t>(pilot, 1));
+    m_rows.assign(pilot * row_doubles, 0.0);
+  }
+
+  // Seconds of one whole pass of s samples, as the pilot predicts it.
+  double seconds_of_pass(const Estimator& estimator, std::uint64_t seed, std::size_t npairs,
+                         long long s) {
+    std::fill(m_rows.begin(), m_rows.end(), 0.0);
+    const RandomStreams streams{seed ^ kPilotSeedXor, 0, npairs};
+    const auto t = Clock::now();
+    parallel_for(m_blocks.size(), [&](std::size_t i) {
+      estimator.render_block(m_blocks[i], s, streams, m_rows.data() + m_offset[i]);
+    });
+    return seconds_since(t) * m_scale;
+  }
+
+ private:
+  std::vector<PairBlock> m_blocks;
+  std::vector<std::size_t> m_offset;
+  std::vector<double> m_rows;
+  double m_scale = 1.0;
+};
+
 // Doubles of scene_info (timings, energies) at 10 digits; the resolved config at every digit, so
 // that it parses back to the same RenderConfig.
 constexpr int kSceneInfoDigits = 10;
@@ -75,6 +125,7 @@ std::string scene_info_yaml(const RenderConfig& config, const RenderStats* stats
     w.key("passes").value(stats->passes);
     w.key("work_units").value(stats->work_units);
     w.key("samples").value(stats->samples_per_point);
+    w.key("pass_samples").flow(stats->pass_samples);
     w.key("threads").value(stats->threads);
     w.key("triangles").value(stats->triangles);
     w.key("timings").begin_map();
@@ -172,39 +223,49 @@ RenderResult render(const RenderConfig& config, const RenderOptions& options,
       sink && order_sink && orders > 1 ? std::size_t(orders) : 0,
       std::vector<float>(slab_pairs * bins));
 
-  // Progressive passes per slab as work units (render/pass_schedule.h): random streams per
-  // (pass, pair), units claimed in order, so the result depends on the seed and the number of
-  // units done only. A time budget is shared evenly among the slabs.
+  // The passes of each slab (render/pass_schedule.h): random streams per (pass, pair), units
+  // claimed in order, so the result depends on the seed and the pass record only. A time budget
+  // is shared evenly among the slabs, and each slab fits its passes to its share.
   t0 = Clock::now();
   const double cpu0 = process_cpu_seconds();
-  const long long samples = config.render.samples;
   const double budget = config.render.time_budget / double(nslabs);
   const bool show = options.progress;
+  std::optional<PassRecord> replay;
+  if (!options.pass_samples.empty()) replay = PassRecord{0, options.pass_samples, options.work_units};
   for (std::size_t i = 0; i < nslabs; ++i) {
     const std::size_t first = i * slab_pairs;
     const std::vector<PairBlock> blocks = slab_blocks(geometry, first, slab_pairs);
-    const PassSchedule schedule(samples, blocks.size(), budget > 0 || options.work_units > 0);
     film.clear();
     const std::string label = nslabs > 1 ? fmt::format("laser {}/{}", i + 1, nslabs)
                                          : (budget > 0 ? "render (first pass)" : "render");
     ProgressBar bar(label, blocks.size(), show);
-    const std::uint64_t units =
-        run_units(schedule, {budget, options.work_units}, [&](std::uint64_t pass, std::size_t b) {
+    PassLimits limits;
+    limits.budget_seconds = budget;
+    limits.samples = config.render.samples;
+    if (replay) {
+      replay->blocks = blocks.size();
+      limits.replay = &*replay;
+    }
+    Pilot pilot(blocks, bins * std::size_t(orders));
+    const PassRecord rec = run_passes(
+        blocks.size(), limits,
+        [&](long long s) { return pilot.seconds_of_pass(*estimator, config.render.seed, npairs, s); },
+        [&](std::uint64_t pass, std::size_t b, long long s) {
           const RandomStreams streams{config.render.seed, pass, npairs};
-          estimator->render_block(blocks[b], schedule.samples(pass), streams,
-                                  film.row(blocks[b].first_pair - first));
+          estimator->render_block(blocks[b], s, streams, film.row(blocks[b].first_pair - first));
           if (pass == 0) bar.advance();
         });
     bar.finish();
     if (i == 0) {
-      stats.passes = (long long)(units / blocks.size());
-      stats.work_units = units;
-      stats.samples_per_point = schedule.total(units / blocks.size());
+      stats.passes = (long long)rec.complete_passes();
+      stats.work_units = rec.units;
+      stats.samples_per_point = rec.min_samples();
+      stats.pass_samples = rec.samples;
     }
     // Each block by its own sample total (the blocks of a last, partial pass have one more).
     std::vector<double> block_norm(blocks.size());
     for (std::size_t b = 0; b < blocks.size(); ++b)
-      block_norm[b] = 1.0 / double(schedule.total(schedule.passes_of_block(units, b)));
+      block_norm[b] = 1.0 / double(rec.block_samples(b));
     std::vector<double> pair_norm(slab_pairs);
     for (std::size_t b = 0; b < blocks.size(); ++b)
       for (std::size_t j = 0; j < blocks[b].count; ++j)

@@ -35,7 +35,6 @@ struct BenchLadder {
   std::string method = kBaselineMethod;
   std::vector<long long> samples;    // render.samples per run, strictly increasing
   std::vector<double> time_budgets;  // render.time_budget per run (s), strictly increasing
-  long long pass_samples = 1;        // render.samples of each pass of a time-budget run
 };
 
 struct BenchSettings {

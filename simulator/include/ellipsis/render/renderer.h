@@ -23,9 +23,10 @@ namespace ellipsis {
 struct RenderOptions {
   int threads = 0;        // 0 = all hardware threads
   bool progress = false;  // draw a progress bar on stderr
-  // > 0: render exactly this many work units (render/pass_schedule.h) with the time-budget
-  // schedule, whatever render.time_budget says (with a budget: whichever ends first). A budget
-  // render's scene_info records its `work_units`: this reproduces it bit for bit.
+  // Non-empty: render exactly these passes and this many work units (render/pass_schedule.h,
+  // PassRecord), whatever render.samples and render.time_budget say. A render's scene_info
+  // records its `pass_samples` and `work_units`: this reproduces it bit for bit.
+  std::vector<long long> pass_samples;
   std::uint64_t work_units = 0;
 };
 
@@ -39,8 +40,9 @@ struct RenderStats {
   double seconds_ground_truth = 0;
   long long passes = 0;  // complete passes of the first slab (every slab when time_budget is 0)
   std::uint64_t work_units = 0;     // units done in the first slab (render/pass_schedule.h)
-  long long samples_per_point = 0;  // total over the complete passes (pathtrace: per pair;
+  long long samples_per_point = 0;  // the fewest samples any pair holds (pathtrace: per pair;
                                     // ellipsoidal: per bin); a partial last pass adds to some pairs
+  std::vector<long long> pass_samples;  // samples of each pass (first slab)
   std::size_t triangles = 0;
   int threads = 0;
   std::vector<std::string> warnings;
