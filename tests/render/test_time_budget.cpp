@@ -29,45 +29,59 @@ std::string bunny(const std::string& grid, int bins, const std::string& render) 
          ", start: 0.9}\nground_truth: {enabled: false}\nrender: " + render + "\n";
 }
 
-// The fit: the most samples whose predicted pass ends within kFill of the time left.
-TEST(PassSchedule, FitsThePassToTheTimeLeft) {
-  const PassCost cost{1.0, 0.2};  // a pass of s samples: 1 s + 0.2 s per sample
-  EXPECT_DOUBLE_EQ(cost.seconds(10), 3.0);
-  const long long s = fit_pass(cost, 9.0);
-  EXPECT_LE(cost.seconds(s), kFill * 9.0);
-  EXPECT_GT(cost.seconds(s + 1), kFill * 9.0);
-  EXPECT_EQ(fit_pass(cost, 1.0), 0);  // not even the setup fits
-  EXPECT_EQ(fit_pass(PassCost{0.0, 0.0}, 1.0), 0);
-  // The pilot's two timings: 1.2 s at 1 sample, 2.6 s at kPilotSamples: 0.2 s a sample.
-  const PassCost p = pilot_cost(1.2, 1.2 + 0.2 * double(kPilotSamples - 1));
-  EXPECT_NEAR(p.per_sample, 0.2, 1e-12);
-  EXPECT_NEAR(p.setup, 1.0, 1e-12);
+// The fit: the most samples for which the units left are predicted to end within kFill of the
+// time left.
+TEST(PassSchedule, FitsTheUnitsLeftToTheTimeLeft) {
+  const UnitCost cost{1e-3, 2e-4};  // a unit of s samples: 1 ms + 0.2 ms per sample
+  EXPECT_DOUBLE_EQ(cost.seconds(10), 3e-3);
+  const long long s = fit_units(cost, 100, 0.9);
+  EXPECT_LE(100 * cost.seconds(s), kFill * 0.9);
+  EXPECT_GT(100 * cost.seconds(s + 1), kFill * 0.9);
+  EXPECT_EQ(fit_units(cost, 100, 0.1), 0);  // not even the setup fits
+  EXPECT_EQ(fit_units(UnitCost{0.0, 0.0}, 100, 1.0), 0);
+  EXPECT_EQ(fit_units(cost, 0, 1.0), 0);
+  // The pilot's timings of a whole pass of 100 blocks: 1.2 s at 1 sample, 0.2 s more a sample.
+  const UnitCost p = pilot_cost(1.2, 1.2 + 0.2 * double(kPilotSamples - 1), 100);
+  EXPECT_NEAR(p.per_sample, 2e-3, 1e-15);
+  EXPECT_NEAR(p.setup, 1e-2, 1e-15);
   // A noisy pilot whose second timing is not longer: the per-sample cost stays a share of the
   // mean (a pass planned from it may end early, never run for many budgets).
-  const PassCost noisy = pilot_cost(1.0, 0.9);
+  const UnitCost noisy = pilot_cost(1.0, 0.9, 1);
   EXPECT_GT(noisy.per_sample, 0.2 * 0.9 / double(kPilotSamples));
   EXPECT_GE(noisy.setup, 0.0);
 }
 
-TEST(PassSchedule, BlockSamplesOfPartialPassesAndTheFloor) {
-  // 4 blocks, passes of 5, 7, 9 samples; 10 units: every block two passes, blocks 0-1 a third.
-  const PassRecord r{4, {5, 7, 9}, 10};
-  EXPECT_EQ(r.complete_passes(), 2u);
-  EXPECT_EQ(r.block_samples(0), 21);
-  EXPECT_EQ(r.block_samples(1), 21);
-  EXPECT_EQ(r.block_samples(2), 12);
-  EXPECT_EQ(r.min_samples(), 12);
-  // Pass 0 stopped after 3 of 4 blocks: the last holds the floor of one sample.
-  const PassRecord f{4, {6}, 3};
+TEST(PassSchedule, SegmentsAndBlockSamples) {
+  // 20 blocks: 8 segments, g = 0..3 of 3 blocks (g, g + 8, g + 16), g = 4..7 of 2.
+  const PassRecord r{20, {1, 2, 3, 4, 5, 6, 7, 8, 10, 20}, 25};
+  ASSERT_EQ(r.segments(), kSegments);
+  EXPECT_EQ(r.segment_blocks(0), 3u);
+  EXPECT_EQ(r.segment_blocks(7), 2u);
+  EXPECT_EQ(r.segment_start(4), 12u);
+  // Pass 0 whole; pass 1: segment 0 whole (blocks 0, 8, 16), segment 1 for blocks 1 and 9.
+  EXPECT_EQ(r.complete_passes(), 1u);
+  EXPECT_EQ(r.block_samples(0), 11);
+  EXPECT_EQ(r.block_samples(16), 11);
+  EXPECT_EQ(r.block_samples(9), 22);
+  EXPECT_EQ(r.block_samples(17), 2);
+  EXPECT_EQ(r.block_samples(4), 5);
+  EXPECT_EQ(r.block_samples(15), 8);
+  EXPECT_EQ(r.min_samples(), 2);
+  // Pass 0 stopped in segment 1 after blocks 1 and 9: the rest hold the floor of one sample.
+  const PassRecord f{20, {3, 4}, 5};
   EXPECT_EQ(f.complete_passes(), 0u);
-  EXPECT_EQ(f.block_samples(2), 6);
-  EXPECT_EQ(f.block_samples(3), 1);
+  EXPECT_EQ(f.block_samples(16), 3);
+  EXPECT_EQ(f.block_samples(9), 4);
+  EXPECT_EQ(f.block_samples(17), 1);
+  EXPECT_EQ(f.block_samples(2), 1);
   EXPECT_EQ(f.min_samples(), 1);
+  // Fewer blocks than segments: one block each.
+  EXPECT_EQ((PassRecord{3, {}, 0}).segments(), 3u);
 }
 
 // run_passes on units whose cost is known (a busy wait of 2 ms + 0.1 ms per sample per block,
-// 20 blocks, 1 thread of work each): the fitted passes use most of a 0.6 s budget in few
-// passes, end within one unit of it, and give every block the samples of its passes.
+// 20 blocks, 1 thread): the fitted segments use most of a 0.6 s budget in one pass, end within
+// one unit of it, and give every block the samples of its segments.
 TEST(PassSchedule, FittedPassesFillTheBudget) {
   using Clock = std::chrono::steady_clock;
   const std::size_t blocks = 20;
@@ -92,10 +106,11 @@ TEST(PassSchedule, FittedPassesFillTheBudget) {
       });
   const double took = std::chrono::duration<double>(Clock::now() - t0).count();
   EXPECT_LE(took, 0.6 + 0.05);
-  ASSERT_FALSE(r.samples.empty());
-  EXPECT_LE(r.samples.size(), 4u);
-  // One pass of the whole budget: (0.6 / 20 - setup) / per = 280 samples.
-  EXPECT_GE(r.min_samples(), 200);
+  // One pass (8 segments), most of it: a single pass of the whole budget would have
+  // (0.6 / 20 - setup) / per = 280 samples.
+  EXPECT_EQ(r.samples.size(), kSegments);
+  EXPECT_EQ(r.units, blocks);
+  EXPECT_GE(r.min_samples(), 230);
   for (std::size_t b = 0; b < blocks; ++b) EXPECT_EQ(got[b], r.block_samples(b)) << b;
 }
 
@@ -113,7 +128,8 @@ TEST(TimeBudget, HoldsWhenOnePassIsLongerThanTheBudget) {
   const RenderResult r = render(c, {2, false});
   EXPECT_LE(r.stats.seconds_render, 1.1 * budget + 0.05);
   EXPECT_GE(r.stats.seconds_render, 0.5 * budget);  // the budget is used
-  EXPECT_LE(r.stats.pass_samples.size(), 5u);       // fitted: the setup is not repeated often
+  // Fitted: at most two passes (the setup is not repeated often).
+  EXPECT_LE(r.stats.pass_samples.size(), 2 * kSegments);
   // CPU of the passes: positive, and at most what 2 threads can burn in that wall time.
   EXPECT_GT(r.stats.cpu_seconds_render, 0.0);
   EXPECT_LE(r.stats.cpu_seconds_render, 2.0 * r.stats.seconds_render + 0.05);
@@ -153,7 +169,8 @@ TEST(TimeBudget, SamePassesSameResultWhateverTheThreads) {
     // cut short (the blocks it did not reach get the one-sample floor).
     for (const std::uint64_t u : {std::uint64_t(3 * 64 + 17), std::uint64_t(40)}) {
       RenderOptions one{1, false}, two{2, false};
-      one.pass_samples = two.pass_samples = {3, 1, 2, 4};
+      for (int i = 0; i < 4 * int(kSegments); ++i) one.pass_samples.push_back(1 + i % 3);
+      two.pass_samples = one.pass_samples;
       one.work_units = two.work_units = u;
       EXPECT_TRUE(render(c, one).capture.H == render(c, two).capture.H) << method << " " << u;
     }
@@ -168,9 +185,9 @@ TEST(TimeBudget, PartialLastPassIsUnbiased) {
       parse(bunny("[2, 2]", 40, "{method: ellipsoidal, samples: 8}"), ELLIPSIS_SOURCE_DIR);
   const int seeds = 16, bins = c.time.bins;
   const std::vector<BinStats> plain = test::replicate_pairs(c, 16);
-  // 4 blocks. Passes of 1, 2, 4 samples, 10 units: 2 passes for all, a third for pairs 0 and 1.
-  // One pass of 6 samples, 2 units: pairs 2 and 3 hold the floor.
-  const PassRecord records[] = {{4, {1, 2, 4}, 10}, {4, {6}, 2}};
+  // 4 blocks, so 4 segments of one block. 10 units: 2 passes for all (1, 2, 1, 2 samples, then
+  // 2, 1, 2, 1), a third for pairs 0 and 1 (4, 3). 2 units: pairs 2 and 3 hold the floor.
+  const PassRecord records[] = {{4, {1, 2, 1, 2, 2, 1, 2, 1, 4, 3}, 10}, {4, {6, 5}, 2}};
   for (const PassRecord& rec : records) {
     std::vector<double> s1(4 * std::size_t(bins), 0), s2(s1.size(), 0);
     for (int r = 0; r < seeds; ++r) {

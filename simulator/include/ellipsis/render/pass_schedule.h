@@ -1,21 +1,26 @@
 // The passes of a render and their work units (docs/rendering.md, "Time budgets").
 //
-// A pass gives every block of pairs (render/estimator.h) s samples; a unit is one block's share
-// of one pass. Within a pass the threads claim the blocks in order from one counter and a
-// claimed unit is always finished, so the units done are a prefix; passes run one after the
-// other. The render is a function of the seed and its PassRecord (the pass sizes and the units
-// done) alone, never of the thread count or of when a budget ran out: scene_info records both,
-// and PassLimits::replay renders them again bit for bit.
+// A pass gives every block of pairs (render/estimator.h) samples; a unit is one block's share of
+// one pass. A pass is cut into K = min(kSegments, blocks) segments, segment g holding the blocks
+// b = g (mod K) (so each is spread over the whole scan), visited in the order segment 0's blocks,
+// segment 1's, ...; every segment has its own sample count. Within a segment the threads claim
+// blocks in order from one counter and a claimed unit is always finished, so the units done are
+// a prefix of that visiting order, pass after pass. The render is a function of the seed and its
+// PassRecord (the segments' sample counts and the units done) alone, never of the thread count
+// or of when a budget ran out: scene_info records both, and PassLimits::replay renders them again
+// bit for bit.
 //
-// Without a budget: one pass of render.samples. With a budget B, the passes are fitted to it,
-// because every pass repeats each pair's setup (on the bunny a 1-sample pass costs about five
-// samples): a pilot first times a spread subset of the pairs at 1 and kPilotSamples samples,
-// which gives the cost of a pass as setup + s x per_sample, and pass 0 gets the most samples
-// predicted to end by kFill x B. A further pass is fitted to what is left (with the per-sample
-// cost pass 0 measured) while at least one sample fits. Each pass stops claiming at B; blocks
-// that pass 0 did not reach then get one sample each (the floor of any budget: every pair is
-// estimated), so a render ends within one unit of B plus, when the pilot was far off, that
-// floor for the blocks left. render.samples does not limit a budgeted render.
+// Without a budget: one pass of render.samples in every segment. With a budget B the segments
+// are fitted to it, because every pass repeats each pair's setup (on the bunny a 1-sample pass
+// costs about five more samples), so B is best spent in one pass: a pilot first times a spread
+// subset of the blocks at 1 and kPilotSamples samples, which gives a block's cost as
+// setup + s x per_sample; each segment then gets the most samples predicted to let the rest of
+// the pass end within kFill of the time left, with the per-sample cost that the segments done
+// measured. So the first segment is planned by the pilot and the later ones correct it. Time
+// left after pass 0 goes to a further pass fitted the same way, while at least one sample fits.
+// Claiming stops at B; blocks that pass 0 did not reach then get one sample each (the floor of
+// any budget: every pair is estimated), so a render ends within one unit of B plus, when the
+// plan was far off, that floor for the blocks left. render.samples does not limit a budget.
 //
 // Each block is normalised by its own sample total, so every pair's estimate is the
 // sample-weighted mean of independent, unbiased pass estimates: unbiased.
@@ -28,22 +33,32 @@
 
 namespace ellipsis {
 
-// What a render did: reproduces it. Units count the full-size units in order, pass after pass.
+// Segments a pass is cut into, at most: enough for the later ones to correct the first's plan,
+// few enough that the threads' wait at each segment's end (at most a unit each) is negligible.
+inline constexpr std::size_t kSegments = 8;
+
+// What a render did: reproduces it.
 struct PassRecord {
   std::size_t blocks = 0;
-  std::vector<long long> samples;  // per pass: samples per pair (ellipsoidal: per pair and bin)
-  std::uint64_t units = 0;
-  // Passes every block finished.
+  // Per segment, pass after pass (K per pass; the last pass may stop early): samples per pair
+  // (ellipsoidal: per pair and bin).
+  std::vector<long long> samples;
+  std::uint64_t units = 0;  // units done, in visiting order, pass after pass
+
+  std::size_t segments() const;  // K
+  // The blocks of segment g (< K), and where it starts in a pass's visiting order.
+  std::size_t segment_blocks(std::size_t g) const;
+  std::size_t segment_start(std::size_t g) const;
   std::uint64_t complete_passes() const { return blocks ? units / blocks : 0; }
-  // Samples block b holds: the passes it finished; a block pass 0 did not reach holds the floor,
-  // one sample.
+  // Samples block b holds: its segment's count in every pass it finished; a block pass 0 did
+  // not reach holds the floor, one sample.
   long long block_samples(std::size_t b) const;
-  // The fewest samples any block holds (what every pair has at least).
-  long long min_samples() const;
+  long long min_samples() const;  // what every pair holds at least
 };
 
-// Predicted seconds of one whole pass of s samples: setup + s x per_sample.
-struct PassCost {
+// Predicted seconds of one block's unit of s samples (the threads' share: a whole pass of n
+// blocks takes n x this): setup + s x per_sample.
+struct UnitCost {
   double setup = 0.0, per_sample = 0.0;
   double seconds(long long s) const { return setup + double(s) * per_sample; }
 };
@@ -53,15 +68,17 @@ struct PassCost {
 inline constexpr long long kPilotSamples = 8;
 inline constexpr double kFill = 0.95;
 
-// The most samples (>= 0) whose pass is predicted to end within kFill x seconds_left.
-long long fit_pass(const PassCost& cost, double seconds_left);
-// The pass cost from the pilot's timings t1 (1 sample) and t8 (kPilotSamples), whole-pass seconds.
-PassCost pilot_cost(double t1, double t8);
+// The most samples (>= 0) for which `units` more units are predicted to end within kFill x
+// seconds_left.
+long long fit_units(const UnitCost& cost, std::size_t units, double seconds_left);
+// A unit's cost from the pilot's timings of a whole pass of `blocks` blocks: t1 at 1 sample,
+// t8 at kPilotSamples.
+UnitCost pilot_cost(double t1, double t8, std::size_t blocks);
 
 struct PassLimits {
-  double budget_seconds = 0.0;     // > 0: fitted passes within this
-  long long samples = 1;           // without a budget: one pass of this
-  const PassRecord* replay = nullptr;  // exactly these passes and units (budget ignored)
+  double budget_seconds = 0.0;         // > 0: fitted passes within this
+  long long samples = 1;               // without a budget: one pass of this
+  const PassRecord* replay = nullptr;  // exactly these segments and units (budget ignored)
 };
 
 // Runs the passes on the threads as described above and returns what it did. `probe(s)` runs the
