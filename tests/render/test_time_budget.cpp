@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <set>
 
 #include "ellipsis/core/parallel.h"
 
@@ -41,50 +42,89 @@ TEST(PassSchedule, FitsTheUnitsLeftToTheTimeLeft) {
   EXPECT_EQ(fit_units(UnitCost{0.0, 0.0}, 100, 1.0), 0);
   EXPECT_EQ(fit_units(cost, 0, 1.0), 0);
   // The pilot's timings of a whole pass of 100 blocks: 1.2 s at 1 sample, 0.2 s more a sample.
-  const UnitCost p = pilot_cost(1.2, 1.2 + 0.2 * double(kPilotSamples - 1), 100);
+  const UnitCost p = pilot_cost(1.2, 1.2 + 0.2 * double(kPilotSamples - 1), kPilotSamples, 100);
   EXPECT_NEAR(p.per_sample, 2e-3, 1e-15);
   EXPECT_NEAR(p.setup, 1e-2, 1e-15);
   // A noisy pilot whose second timing is not longer: the per-sample cost stays a share of the
   // mean (a pass planned from it may end early, never run for many budgets).
-  const UnitCost noisy = pilot_cost(1.0, 0.9, 1);
+  const UnitCost noisy = pilot_cost(1.0, 0.9, kPilotSamples, 1);
   EXPECT_GT(noisy.per_sample, 0.2 * 0.9 / double(kPilotSamples));
   EXPECT_GE(noisy.setup, 0.0);
 }
 
-TEST(PassSchedule, SegmentsAndBlockSamples) {
-  // 20 blocks: 8 segments, g = 0..3 of 3 blocks (g, g + 8, g + 16), g = 4..7 of 2.
-  const PassRecord r{20, {1, 2, 3, 4, 5, 6, 7, 8, 10, 20}, 25};
-  ASSERT_EQ(r.segments(), kSegments);
-  EXPECT_EQ(r.segment_blocks(0), 3u);
-  EXPECT_EQ(r.segment_blocks(7), 2u);
-  EXPECT_EQ(r.segment_start(4), 12u);
-  // Pass 0 whole; pass 1: segment 0 whole (blocks 0, 8, 16), segment 1 for blocks 1 and 9.
+// The layout: every block in one segment, visited segment by segment in increasing index; on a
+// 64 x 64 confocal scan (a block per scan point) every segment is spread over the rows and
+// columns (a block index modulo 16 would give each segment 4 columns only).
+TEST(PassSchedule, SegmentsSpreadOverTheScan) {
+  const PassLayout few(5);
+  ASSERT_EQ(few.segments(), 5u);
+  for (std::size_t b = 0; b < 5; ++b) EXPECT_EQ(few.position(b), b);
+  const PassLayout scan(4096);
+  ASSERT_EQ(scan.segments(), kSegments);
+  std::vector<int> seen(4096, 0);
+  for (std::size_t g = 0; g < kSegments; ++g) {
+    EXPECT_GE(scan.count(g), 200u) << g;
+    EXPECT_LE(scan.count(g), 312u) << g;
+    std::set<std::size_t> rows, cols;
+    for (std::size_t j = scan.start(g); j < scan.start(g) + scan.count(g); ++j) {
+      const std::size_t b = scan.order()[j];
+      ++seen[b];
+      EXPECT_EQ(scan.segment(b), g);
+      EXPECT_EQ(scan.position(b), j);
+      if (j > scan.start(g)) {
+        EXPECT_LT(scan.order()[j - 1], b);
+      }
+      rows.insert(b / 64);
+      cols.insert(b % 64);
+    }
+    EXPECT_GE(rows.size(), 48u) << g;
+    EXPECT_GE(cols.size(), 48u) << g;
+  }
+  for (int v : seen) ASSERT_EQ(v, 1);
+}
+
+TEST(PassSchedule, BlockSamplesOfPartialPassesAndTheFloor) {
+  const std::size_t blocks = 40;
+  const PassLayout layout(blocks);
+  ASSERT_EQ(layout.segments(), 16u);
+  ASSERT_GE(layout.count(1), 2u);
+  // Pass 0 whole (segment g: g + 1 samples); pass 1: segment 0 whole (10 samples), segment 1
+  // (20 samples) for all its blocks but the last.
+  std::vector<long long> samples;
+  for (long long g = 0; g < 16; ++g) samples.push_back(g + 1);
+  samples.push_back(10);
+  samples.push_back(20);
+  const PassRecord r{blocks, samples, blocks + layout.count(0) + layout.count(1) - 1};
   EXPECT_EQ(r.complete_passes(), 1u);
-  EXPECT_EQ(r.block_samples(0), 11);
-  EXPECT_EQ(r.block_samples(16), 11);
-  EXPECT_EQ(r.block_samples(9), 22);
-  EXPECT_EQ(r.block_samples(17), 2);
-  EXPECT_EQ(r.block_samples(4), 5);
-  EXPECT_EQ(r.block_samples(15), 8);
-  EXPECT_EQ(r.min_samples(), 2);
-  // Pass 0 stopped in segment 1 after blocks 1 and 9: the rest hold the floor of one sample.
-  const PassRecord f{20, {3, 4}, 5};
+  const std::vector<long long> got = r.block_samples();
+  long long fewest = 1 << 30;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t g = layout.segment(b);
+    long long want = (long long)g + 1;
+    if (g == 0) want += 10;
+    if (g == 1 && layout.position(b) + 1 < layout.start(1) + layout.count(1)) want += 20;
+    EXPECT_EQ(got[b], want) << b;
+    fewest = std::min(fewest, want);
+  }
+  EXPECT_EQ(r.min_samples(), fewest);
+  // Pass 0 stopped inside segment 1: the blocks it did not reach hold the floor of one sample.
+  const PassRecord f{blocks, {3, 4}, layout.count(0) + 1};
   EXPECT_EQ(f.complete_passes(), 0u);
-  EXPECT_EQ(f.block_samples(16), 3);
-  EXPECT_EQ(f.block_samples(9), 4);
-  EXPECT_EQ(f.block_samples(17), 1);
-  EXPECT_EQ(f.block_samples(2), 1);
+  const std::vector<long long> fg = f.block_samples();
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t pos = layout.position(b);
+    const long long want = pos < layout.count(0) ? 3 : pos == layout.count(0) ? 4 : 1;
+    EXPECT_EQ(fg[b], want) << b;
+  }
   EXPECT_EQ(f.min_samples(), 1);
-  // Fewer blocks than segments: one block each.
-  EXPECT_EQ((PassRecord{3, {}, 0}).segments(), 3u);
 }
 
 // run_passes on units whose cost is known (a busy wait of 2 ms + 0.1 ms per sample per block,
-// 20 blocks, 1 thread): the fitted segments use most of a 0.6 s budget in one pass, end within
+// 16 blocks, 1 thread): the fitted segments use most of a 0.6 s budget in one pass, end within
 // one unit of it, and give every block the samples of its segments.
 TEST(PassSchedule, FittedPassesFillTheBudget) {
   using Clock = std::chrono::steady_clock;
-  const std::size_t blocks = 20;
+  const std::size_t blocks = kSegments;
   auto spin = [](double seconds) {
     const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                         std::chrono::duration<double>(seconds));
@@ -106,12 +146,13 @@ TEST(PassSchedule, FittedPassesFillTheBudget) {
       });
   const double took = std::chrono::duration<double>(Clock::now() - t0).count();
   EXPECT_LE(took, 0.6 + 0.05);
-  // One pass (8 segments), most of it: a single pass of the whole budget would have
-  // (0.6 / 20 - setup) / per = 280 samples.
+  // One pass (a segment per block), most of it: a single pass of the whole budget would have
+  // (0.6 / 16 - setup) / per = 355 samples.
   EXPECT_EQ(r.samples.size(), kSegments);
   EXPECT_EQ(r.units, blocks);
-  EXPECT_GE(r.min_samples(), 230);
-  for (std::size_t b = 0; b < blocks; ++b) EXPECT_EQ(got[b], r.block_samples(b)) << b;
+  EXPECT_GE(r.min_samples(), 290);
+  const std::vector<long long> want = r.block_samples();
+  for (std::size_t b = 0; b < blocks; ++b) EXPECT_EQ(got[b], want[b]) << b;
 }
 
 // One pass of 2^20 samples per bin would take hours; the budget still holds (the first pass, one

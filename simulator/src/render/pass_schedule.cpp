@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 
@@ -31,12 +32,12 @@ double seconds_since(Clock::time_point t) {
 
 using Unit = std::function<void(std::uint64_t, std::size_t, long long)>;
 
-// Positions [begin, end) of segment g of pass `pass` (block g + K j at position j) at s samples,
-// claimed in order by the threads. With a deadline the claiming stops once it is reached; a
-// claimed unit is always finished, so the positions done are [begin, returned).
-std::size_t run_segment(std::size_t g, std::size_t k, std::size_t begin, std::size_t end,
-                        std::uint64_t pass, long long s, const Clock::time_point* deadline,
-                        const Unit& unit) {
+// Positions [begin, end) of a pass's visiting order (layout.order()) of pass `pass` at s
+// samples, claimed in order by the threads. With a deadline the claiming stops once it is
+// reached; a claimed unit is always finished, so the positions done are [begin, returned).
+std::size_t run_positions(const PassLayout& layout, std::size_t begin, std::size_t end,
+                          std::uint64_t pass, long long s, const Clock::time_point* deadline,
+                          const Unit& unit) {
   std::atomic<std::size_t> next{begin};
   std::atomic<bool> stop{false};
   auto worker = [&](std::size_t) {
@@ -47,7 +48,7 @@ std::size_t run_segment(std::size_t g, std::size_t k, std::size_t begin, std::si
       }
       const std::size_t j = next.fetch_add(1, std::memory_order_relaxed);
       if (j >= end) return;
-      unit(pass, g + k * j, s);
+      unit(pass, layout.order()[j], s);
     }
   };
   const int workers = std::max(1, tbb::this_task_arena::max_concurrency());
@@ -55,67 +56,76 @@ std::size_t run_segment(std::size_t g, std::size_t k, std::size_t begin, std::si
   return std::min(next.load(), end);
 }
 
-// The floor: one sample for every block of pass 0 after segment g's first `done` blocks.
-void run_floor(const PassRecord& r, std::size_t g, std::size_t done, const Unit& unit) {
-  const std::size_t k = r.segments();
-  run_segment(g, k, done, r.segment_blocks(g), 0, 1, nullptr, unit);
-  for (std::size_t h = g + 1; h < k; ++h) run_segment(h, k, 0, r.segment_blocks(h), 0, 1, nullptr, unit);
+// The floor: one sample for every block of pass 0 from visiting position `from` on.
+void run_floor(const PassLayout& layout, std::size_t from, const Unit& unit) {
+  run_positions(layout, from, layout.blocks(), 0, 1, nullptr, unit);
 }
 
-PassRecord replay(std::size_t blocks, const PassRecord& want, const Unit& unit) {
+PassRecord replay(const PassLayout& layout, const PassRecord& want, const Unit& unit) {
+  const std::size_t blocks = layout.blocks(), k = layout.segments();
   PassRecord done{blocks, {}, 0};
-  const std::size_t k = done.segments();
   for (std::size_t i = 0; i < want.samples.size() && done.units < want.units; ++i) {
     const std::size_t g = i % k;
     const std::uint64_t pass = i / k;
-    const std::size_t n = std::size_t(
-        std::min<std::uint64_t>(done.segment_blocks(g), want.units - done.units));
+    const std::size_t n =
+        std::size_t(std::min<std::uint64_t>(layout.count(g), want.units - done.units));
     done.samples.push_back(want.samples[i]);
-    done.units += run_segment(g, k, 0, n, pass, want.samples[i], nullptr, unit);
-    if (n < done.segment_blocks(g)) {
-      if (pass == 0) run_floor(done, g, n, unit);
-      return done;
-    }
+    done.units += run_positions(layout, layout.start(g), layout.start(g) + n, pass,
+                                want.samples[i], nullptr, unit) -
+                  layout.start(g);
   }
-  // A record that stops inside pass 0 at a segment's end: the floor for the segments left.
-  if (done.units < blocks && !done.samples.empty())
-    run_floor(done, done.samples.size() - 1, done.segment_blocks(done.samples.size() - 1), unit);
-  else if (done.samples.empty())
-    run_floor(done, 0, 0, unit);
+  if (done.units < blocks) run_floor(layout, std::size_t(done.units), unit);
   return done;
 }
 
 }  // namespace
 
-std::size_t PassRecord::segments() const { return std::min(kSegments, std::max<std::size_t>(blocks, 1)); }
-
-std::size_t PassRecord::segment_blocks(std::size_t g) const {
-  const std::size_t k = segments();
-  return g < blocks ? (blocks - g + k - 1) / k : 0;
+PassLayout::PassLayout(std::size_t blocks) : m_position(blocks) {
+  const std::size_t k = std::min(kSegments, std::max<std::size_t>(blocks, 1));
+  m_start.assign(k + 1, 0);
+  std::vector<std::size_t> seg(blocks);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    seg[b] = blocks <= kSegments ? b : segment(b);
+    ++m_start[seg[b] + 1];
+  }
+  for (std::size_t g = 0; g < k; ++g) m_start[g + 1] += m_start[g];
+  std::vector<std::size_t> fill(m_start.begin(), m_start.end() - 1);
+  m_order.resize(blocks);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    m_position[b] = fill[seg[b]]++;
+    m_order[m_position[b]] = b;
+  }
 }
 
-std::size_t PassRecord::segment_start(std::size_t g) const {
-  std::size_t s = 0;
-  for (std::size_t h = 0; h < g; ++h) s += segment_blocks(h);
-  return s;
+std::size_t PassLayout::segment(std::size_t b) const {
+  static_assert((kSegments & (kSegments - 1)) == 0, "kSegments must be a power of two");
+  if (blocks() <= kSegments) return b;
+  // Fibonacci hashing: the top bits of b x 2^32 / golden ratio, well spread for any stride.
+  constexpr int kBits = std::countr_zero(kSegments);
+  return std::size_t((std::uint32_t(b) * 2654435769u) >> (32 - kBits));
 }
 
-long long PassRecord::block_samples(std::size_t b) const {
-  if (blocks == 0) return 0;
-  const std::size_t k = segments(), g = b % k;
-  const std::size_t pos = segment_start(g) + b / k;  // in a pass's visiting order
-  if (units < blocks) return pos < units && g < samples.size() ? samples[g] : 1;
-  const std::uint64_t passes = units / blocks + (pos < units % blocks ? 1 : 0);
-  long long sum = 0;
-  for (std::uint64_t p = 0; p < passes && p * k + g < samples.size(); ++p) sum += samples[p * k + g];
-  return sum;
+std::vector<long long> PassRecord::block_samples() const {
+  std::vector<long long> out(blocks, 0);
+  if (blocks == 0) return out;
+  const PassLayout layout(blocks);
+  const std::size_t k = layout.segments();
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t g = layout.segment(b), pos = layout.position(b);
+    if (units < blocks) {
+      out[b] = pos < units && g < samples.size() ? samples[g] : 1;
+      continue;
+    }
+    const std::uint64_t passes = units / blocks + (pos < units % blocks ? 1 : 0);
+    for (std::uint64_t p = 0; p < passes && p * k + g < samples.size(); ++p)
+      out[b] += samples[p * k + g];
+  }
+  return out;
 }
 
 long long PassRecord::min_samples() const {
-  if (blocks == 0) return 0;
-  long long m = block_samples(0);
-  for (std::size_t b = 1; b < blocks; ++b) m = std::min(m, block_samples(b));
-  return m;
+  const std::vector<long long> s = block_samples();
+  return s.empty() ? 0 : *std::min_element(s.begin(), s.end());
 }
 
 long long fit_units(const UnitCost& cost, std::size_t units, double seconds_left) {
@@ -125,61 +135,89 @@ long long fit_units(const UnitCost& cost, std::size_t units, double seconds_left
   return (long long)std::min(std::floor(room / cost.per_sample), double(kSampleCeiling));
 }
 
-UnitCost pilot_cost(double t1, double t8, std::size_t blocks) {
+UnitCost pilot_cost(double t1, double ts, long long s, std::size_t blocks) {
   const double n = double(std::max<std::size_t>(blocks, 1));
+  const double k = double(std::max(s, 2ll));
   UnitCost c;
-  const double mean = std::max(t8, 1e-12) / double(kPilotSamples);
-  c.per_sample = std::max((t8 - t1) / double(kPilotSamples - 1), kMinPerSampleShare * mean) / n;
+  const double mean = std::max(ts, 1e-12) / k;
+  c.per_sample = std::max((ts - t1) / (k - 1.0), kMinPerSampleShare * mean) / n;
   c.setup = std::max(0.0, t1 / n - c.per_sample);
   return c;
 }
 
+namespace {
+
+// The pilot (pass_schedule.h): once to touch the threads' buffers, then at 1 sample and at
+// kPilotSamples, 8 x more while the pass it plans would still have 8 x the pilot's samples and
+// the next timing (at most 8 x the last) stays within kPilotShare of the budget: the cost per
+// sample falls with the samples (they reuse what a pair set up), so the pilot times near the
+// plan's own count where that is cheap.
+UnitCost run_pilot(const std::function<double(long long)>& probe, std::size_t blocks,
+                   double budget) {
+  const auto t0 = Clock::now();
+  probe(1);
+  const double t1 = probe(1);
+  long long s = kPilotSamples;
+  for (;;) {
+    const auto ts_start = Clock::now();
+    const UnitCost cost = pilot_cost(t1, probe(s), s, blocks);
+    const double last = seconds_since(ts_start);
+    const long long plan = fit_units(cost, blocks, budget - seconds_since(t0));
+    if (plan < 8 * s || s >= kSampleCeiling / 8 ||
+        seconds_since(t0) + 8.0 * last > kPilotShare * budget)
+      return cost;
+    s *= 8;
+  }
+}
+
+}  // namespace
+
 PassRecord run_passes(std::size_t blocks, const PassLimits& limits,
                       const std::function<double(long long)>& probe, const Unit& unit) {
-  if (limits.replay) return replay(blocks, *limits.replay, unit);
+  const PassLayout layout(blocks);
+  if (limits.replay) return replay(layout, *limits.replay, unit);
   PassRecord rec{blocks, {}, 0};
   if (blocks == 0) return rec;
-  const std::size_t k = rec.segments();
+  const std::size_t k = layout.segments();
   if (!(limits.budget_seconds > 0.0)) {
     const long long s = std::clamp(limits.samples, 1ll, kSampleCeiling);
-    for (std::size_t g = 0; g < k; ++g) {
-      rec.samples.push_back(s);
-      rec.units += run_segment(g, k, 0, rec.segment_blocks(g), 0, s, nullptr, unit);
-    }
+    rec.samples.assign(k, s);
+    rec.units = run_positions(layout, 0, blocks, 0, s, nullptr, unit);
     return rec;
   }
   const auto t0 = Clock::now();
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                                  std::chrono::duration<double>(limits.budget_seconds));
-  // The pilot: once to touch the threads' buffers, then the two timings.
-  probe(1);
-  const double t1 = probe(1);
-  UnitCost cost = pilot_cost(t1, probe(kPilotSamples), blocks);
+  UnitCost cost = limits.model && limits.model->per_sample > 0.0
+                      ? *limits.model
+                      : run_pilot(probe, blocks, limits.budget_seconds);
   // What the segments done measured: seconds, units, and units x samples.
   double measured = 0.0, units_done = 0.0, unit_samples = 0.0;
   for (std::size_t i = 0;; ++i) {
     const std::size_t g = i % k;
     const std::uint64_t pass = i / k;
-    const std::size_t n = rec.segment_blocks(g);
+    const std::size_t n = layout.count(g), begin = layout.start(g);
     // Plan the rest of this pass (this segment and the ones after it) into the time left.
     const double left = limits.budget_seconds - seconds_since(t0);
-    long long s = fit_units(cost, blocks - rec.segment_start(g), left);
+    long long s = fit_units(cost, blocks - begin, left);
     if (pass == 0) s = std::max(s, 1ll);
     if (s < 1) break;
     rec.samples.push_back(s);
     const auto ts = Clock::now();
-    const std::size_t done = run_segment(g, k, 0, n, pass, s, &deadline, unit);
+    const std::size_t done = run_positions(layout, begin, begin + n, pass, s, &deadline, unit) - begin;
     rec.units += done;
     if (done < n) {
-      if (pass == 0) run_floor(rec, g, done, unit);
+      if (pass == 0) run_floor(layout, begin + done, unit);
       break;
     }
+    if (n == 0) continue;
     measured += seconds_since(ts);
     units_done += double(n);
     unit_samples += double(n) * double(s);
     cost.per_sample = std::max((measured - cost.setup * units_done) / unit_samples,
                                kMinPerSampleShare * measured / unit_samples);
   }
+  if (limits.model) *limits.model = cost;
   return rec;
 }
 

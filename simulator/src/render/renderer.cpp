@@ -66,7 +66,7 @@ std::vector<PairBlock> slab_blocks(const CaptureGeometry& g, std::size_t first, 
 // pilot runs cost about 5 % of one pass of 1 and 8 samples.
 class Pilot {
  public:
-  static constexpr std::size_t kPilotShare = 16, kPilotBlocks = 64;
+  static constexpr std::size_t kPilotShare = 16, kPilotBlocks = 32;
   // Its own random numbers (what it renders is discarded; the seed only keeps it reproducible).
   static constexpr std::uint64_t kPilotSeedXor = 0x9e3779b97f4a7c15ULL;
 
@@ -231,6 +231,7 @@ RenderResult render(const RenderConfig& config, const RenderOptions& options,
   const double budget = config.render.time_budget / double(nslabs);
   const bool show = options.progress;
   std::optional<PassRecord> replay;
+  UnitCost unit_cost;  // carried from slab to slab: the pilot runs for the first only
   if (!options.pass_samples.empty()) replay = PassRecord{0, options.pass_samples, options.work_units};
   for (std::size_t i = 0; i < nslabs; ++i) {
     const std::size_t first = i * slab_pairs;
@@ -242,6 +243,7 @@ RenderResult render(const RenderConfig& config, const RenderOptions& options,
     PassLimits limits;
     limits.budget_seconds = budget;
     limits.samples = config.render.samples;
+    limits.model = &unit_cost;
     if (replay) {
       replay->blocks = blocks.size();
       limits.replay = &*replay;
@@ -263,9 +265,9 @@ RenderResult render(const RenderConfig& config, const RenderOptions& options,
       stats.pass_samples = rec.samples;
     }
     // Each block by its own sample total (the blocks of a last, partial pass have one more).
+    const std::vector<long long> block_samples = rec.block_samples();
     std::vector<double> block_norm(blocks.size());
-    for (std::size_t b = 0; b < blocks.size(); ++b)
-      block_norm[b] = 1.0 / double(rec.block_samples(b));
+    for (std::size_t b = 0; b < blocks.size(); ++b) block_norm[b] = 1.0 / double(block_samples[b]);
     std::vector<double> pair_norm(slab_pairs);
     for (std::size_t b = 0; b < blocks.size(); ++b)
       for (std::size_t j = 0; j < blocks[b].count; ++j)

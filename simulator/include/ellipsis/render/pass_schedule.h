@@ -1,19 +1,20 @@
 // The passes of a render and their work units (docs/rendering.md, "Time budgets").
 //
 // A pass gives every block of pairs (render/estimator.h) samples; a unit is one block's share of
-// one pass. A pass is cut into K = min(kSegments, blocks) segments, segment g holding the blocks
-// b = g (mod K) (so each is spread over the whole scan), visited in the order segment 0's blocks,
-// segment 1's, ...; every segment has its own sample count. Within a segment the threads claim
-// blocks in order from one counter and a claimed unit is always finished, so the units done are
-// a prefix of that visiting order, pass after pass. The render is a function of the seed and its
-// PassRecord (the segments' sample counts and the units done) alone, never of the thread count
-// or of when a budget ran out: scene_info records both, and PassLimits::replay renders them again
-// bit for bit.
+// one pass. A pass is cut into K segments (PassLayout: kSegments, or one per block when there are
+// fewer; a block's segment is a Fibonacci hash of its index, so that each segment is spread over
+// the whole scan, rows and columns alike), visited in the order segment 0's blocks, segment 1's,
+// ...; every segment has its own sample count. Within a segment the threads claim blocks in order
+// from one counter and a claimed unit is always finished, so the units done are a prefix of that
+// visiting order, pass after pass. The render is a function of the seed and its PassRecord (the
+// segments' sample counts and the units done) alone, never of the thread count or of when a
+// budget ran out: scene_info records both, and PassLimits::replay renders them again bit for
+// bit.
 //
 // Without a budget: one pass of render.samples in every segment. With a budget B the segments
 // are fitted to it, because every pass repeats each pair's setup (on the bunny a 1-sample pass
 // costs about five more samples), so B is best spent in one pass: a pilot first times a spread
-// subset of the blocks at 1 and kPilotSamples samples, which gives a block's cost as
+// subset of the blocks at 1 and at more samples, which gives a block's cost as
 // setup + s x per_sample; each segment then gets the most samples predicted to let the rest of
 // the pass end within kFill of the time left, with the per-sample cost that the segments done
 // measured. So the first segment is planned by the pilot and the later ones correct it. Time
@@ -33,9 +34,27 @@
 
 namespace ellipsis {
 
-// Segments a pass is cut into, at most: enough for the later ones to correct the first's plan,
-// few enough that the threads' wait at each segment's end (at most a unit each) is negligible.
-inline constexpr std::size_t kSegments = 8;
+// Segments a pass is cut into, at most (a power of two, for the hash): the first, planned by the
+// pilot alone, is 1/16 of the pass, and the threads' wait at each segment's end (at most a unit
+// each) stays negligible.
+inline constexpr std::size_t kSegments = 16;
+
+// Which blocks each segment holds, and the order a pass visits them in.
+class PassLayout {
+ public:
+  explicit PassLayout(std::size_t blocks);
+  std::size_t blocks() const { return m_position.size(); }
+  std::size_t segments() const { return m_start.size() - 1; }
+  // Segment g's blocks are order()[start(g) .. start(g + 1)), in increasing index.
+  std::size_t start(std::size_t g) const { return m_start[g]; }
+  std::size_t count(std::size_t g) const { return m_start[g + 1] - m_start[g]; }
+  const std::vector<std::size_t>& order() const { return m_order; }
+  std::size_t position(std::size_t b) const { return m_position[b]; }  // in order()
+  std::size_t segment(std::size_t b) const;
+
+ private:
+  std::vector<std::size_t> m_order, m_position, m_start;
+};
 
 // What a render did: reproduces it.
 struct PassRecord {
@@ -45,14 +64,10 @@ struct PassRecord {
   std::vector<long long> samples;
   std::uint64_t units = 0;  // units done, in visiting order, pass after pass
 
-  std::size_t segments() const;  // K
-  // The blocks of segment g (< K), and where it starts in a pass's visiting order.
-  std::size_t segment_blocks(std::size_t g) const;
-  std::size_t segment_start(std::size_t g) const;
   std::uint64_t complete_passes() const { return blocks ? units / blocks : 0; }
-  // Samples block b holds: its segment's count in every pass it finished; a block pass 0 did
+  // Samples each block holds: its segment's count in every pass it finished; a block pass 0 did
   // not reach holds the floor, one sample.
-  long long block_samples(std::size_t b) const;
+  std::vector<long long> block_samples() const;
   long long min_samples() const;  // what every pair holds at least
 };
 
@@ -63,22 +78,28 @@ struct UnitCost {
   double seconds(long long s) const { return setup + double(s) * per_sample; }
 };
 
-// Samples of the pilot's second timing (its first is 1 sample), and the share of the time left
-// a fitted pass is planned to fill (the rest absorbs the prediction's error).
+// Samples of the pilot's second timing (its first is 1 sample; it grows 8-fold while the plan
+// has 8 x more, within kPilotShare of the budget: path tracing's samples are cheap), and the
+// share of the time left a fitted pass is planned to fill (the rest absorbs the prediction's
+// error).
 inline constexpr long long kPilotSamples = 8;
+inline constexpr double kPilotShare = 0.05;
 inline constexpr double kFill = 0.95;
 
 // The most samples (>= 0) for which `units` more units are predicted to end within kFill x
 // seconds_left.
 long long fit_units(const UnitCost& cost, std::size_t units, double seconds_left);
 // A unit's cost from the pilot's timings of a whole pass of `blocks` blocks: t1 at 1 sample,
-// t8 at kPilotSamples.
-UnitCost pilot_cost(double t1, double t8, std::size_t blocks);
+// ts at s > 1 samples.
+UnitCost pilot_cost(double t1, double ts, long long s, std::size_t blocks);
 
 struct PassLimits {
   double budget_seconds = 0.0;         // > 0: fitted passes within this
   long long samples = 1;               // without a budget: one pass of this
   const PassRecord* replay = nullptr;  // exactly these segments and units (budget ignored)
+  // In and out, with a budget: a unit's cost measured before (the renders of an exhaustive
+  // capture's laser spots cost alike: the pilot runs for the first only), then this render's.
+  UnitCost* model = nullptr;
 };
 
 // Runs the passes on the threads as described above and returns what it did. `probe(s)` runs the
