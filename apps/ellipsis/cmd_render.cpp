@@ -37,6 +37,14 @@ std::string orders_note(const RenderConfig& config, const RenderStats& s) {
   return note;
 }
 
+// Samples per point (per point and bin for ellipsoidal): one number, or the range a time
+// budget's fitted segments gave (render/pass_schedule.h).
+std::string samples_note(const RenderStats& s) {
+  if (s.samples_per_point_max > s.samples_per_point)
+    return fmt::format("{}-{}", s.samples_per_point, s.samples_per_point_max);
+  return fmt::format("{}", s.samples_per_point);
+}
+
 int run_render(const RenderArgs& a) {
   RenderConfig config = a.config.empty() ? default_render_config(a.overrides)
                                          : load_render_config(a.config, a.overrides);
@@ -110,7 +118,7 @@ int run_render(const RenderArgs& a) {
              config.render.method, to_string(config.capture.mode),
              config.capture.grid[0], config.capture.grid[1], result.capture.laser_points(),
              result.capture.laser_points() > 1 ? "s" : "",
-             config.time.bins, s.triangles, s.samples_per_point, s.threads, s.threads > 1 ? "s" : "",
+             config.time.bins, s.triangles, samples_note(s), s.threads, s.threads > 1 ? "s" : "",
              s.seconds_render, s.seconds_scene, orders_note(config, s), out.string());
   for (const auto& p : written) fmt::print("{}\n", p.string());
   return 0;

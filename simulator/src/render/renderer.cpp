@@ -261,7 +261,9 @@ RenderResult render(const RenderConfig& config, const RenderOptions& options,
     if (i == 0) {
       stats.passes = (long long)rec.complete_passes();
       stats.work_units = rec.units;
+      const std::vector<long long> held = rec.block_samples();
       stats.samples_per_point = rec.min_samples();
+      stats.samples_per_point_max = held.empty() ? 0 : *std::max_element(held.begin(), held.end());
       stats.pass_samples = rec.samples;
     }
     // Each block by its own sample total (the blocks of a last, partial pass have one more).

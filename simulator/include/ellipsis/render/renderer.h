@@ -42,7 +42,8 @@ struct RenderStats {
   std::uint64_t work_units = 0;     // units done in the first slab (render/pass_schedule.h)
   long long samples_per_point = 0;  // the fewest samples any pair holds (pathtrace: per pair;
                                     // ellipsoidal: per bin); a partial last pass adds to some pairs
-  std::vector<long long> pass_samples;  // samples of each pass (first slab)
+  long long samples_per_point_max = 0;  // the most any pair holds (fitted budgets vary them)
+  std::vector<long long> pass_samples;  // samples of each segment of each pass (first slab)
   std::size_t triangles = 0;
   int threads = 0;
   std::vector<std::string> warnings;
