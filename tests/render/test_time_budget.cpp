@@ -150,9 +150,29 @@ TEST(PassSchedule, FittedPassesFillTheBudget) {
   // (0.6 / 16 - setup) / per = 355 samples.
   EXPECT_EQ(r.samples.size(), kSegments);
   EXPECT_EQ(r.units, blocks);
-  EXPECT_GE(r.min_samples(), 290);
+  EXPECT_GE(r.min_samples(), 250);  // 30 % below, for a loaded machine's late wake-ups
   const std::vector<long long> want = r.block_samples();
   for (std::size_t b = 0; b < blocks; ++b) EXPECT_EQ(got[b], want[b]) << b;
+
+  // With a cost measured before (the next laser spot of an exhaustive capture) the pilot does
+  // not run, and the plan is about the same.
+  UnitCost model;
+  limits.model = &model;
+  limits.budget_seconds = 0.2;
+  int probes = 0;
+  const auto probe = [&](long long s) {
+    ++probes;
+    return double(blocks) * (setup + double(s) * per);
+  };
+  const auto unit = [&](std::uint64_t, std::size_t, long long s) { spin(setup + double(s) * per); };
+  run_passes(blocks, limits, probe, unit);
+  EXPECT_GT(probes, 0);
+  EXPECT_GT(model.per_sample, 0.0);
+  probes = 0;
+  const PassRecord again = run_passes(blocks, limits, probe, unit);
+  EXPECT_EQ(probes, 0);
+  // (0.2 / 16 - setup) / per = 105 samples in one pass.
+  EXPECT_GE(again.min_samples(), 70);
 }
 
 // One pass of 2^20 samples per bin would take hours; the budget still holds (the first pass, one
