@@ -150,6 +150,27 @@ void EllipsoidalConnection::set_triangle_importance(std::size_t i, double import
   if (fine_model && importance > 0.0 && ts.k_first <= ts.k_last) model_tau(i);
 }
 
+// The tent's smallness test: the triangle's diameter below kTentSmall x its distance to the
+// nearer focus. Every point of the triangle is within a diameter of each vertex, so that distance
+// lies in [v - diameter, v] with v the nearest vertex distance (r1, r2: the vertices' distances
+// to f1, f2); the exact distance is computed only when the test falls between the two.
+bool EllipsoidalConnection::small_against_foci(std::size_t i, const std::array<double, 3>& r1,
+                                               const std::array<double, 3>& r2) const {
+  const std::uint32_t id = m_ids[i];
+  const double diam = m_mesh.diameter[id];
+  const double v = std::min({r1[0], r1[1], r1[2], r2[0], r2[1], r2[2]});
+  if (diam < kTentSmall * (v - diam)) return true;
+  if (!(diam < kTentSmall * v)) return false;
+  const Triangle& tri = m_mesh.bvh.triangle(id);
+  const Vec3 &f1 = m_foci.f1, &f2 = m_foci.f2;
+  // The sphere's exact range is 2 x the closest distance (geometry/closest_point.h), so half its
+  // minimum is that distance bit for bit (unless it was clamped to the maximum).
+  const PathLengthRange& range = m_ranges[i];
+  const double near = f1 == f2 ? (range.min < range.max ? 0.5 * range.min : distance_to(f1, tri))
+                               : std::min(distance_to(f1, tri), distance_to(f2, tri));
+  return diam < kTentSmall * near;
+}
+
 void EllipsoidalConnection::model_tau(std::size_t i) {
   TriangleState& ts = m_tri[i];
   const std::uint32_t id = m_ids[i];
@@ -165,22 +186,17 @@ void EllipsoidalConnection::model_tau(std::size_t i) {
   std::sort(g.begin(), g.end());
   ts.tent = Tent(g[0], g[1], g[2]);
   const Tent& tent = ts.tent;
-  // The sphere's exact range is 2 x the closest distance (geometry/closest_point.h), so half its
-  // minimum is that distance bit for bit (unless it was clamped to the maximum).
-  const PathLengthRange& range = m_ranges[i];
-  const double near = f1 == f2 ? (range.min < range.max ? 0.5 * range.min : distance_to(f1, tri))
-                               : std::min(distance_to(f1, tri), distance_to(f2, tri));
   ts.use_tent = tent.width() > 1e-9 * tent.g2 &&
                 tent.g0 - m_ranges[i].min <= kTentMinGap * tent.width() &&
-                m_mesh.diameter[id] < kTentSmall * near;
+                small_against_foci(i, r1, r2);
   if (!ts.use_tent) return;
   // The uniform share grows with the tent's largest edge-midpoint deficit relative to its width.
   const auto& l2 = m_mesh.edge_length2[id];
   double worst = 0.0;
   for (int e = 0; e < 3; ++e) {
     const int a = e, b = (e + 1) % 3;
-    worst = std::max(worst,
-                     distance_deficit(l2[e], r1[a], r1[b]) + distance_deficit(l2[e], r2[a], r2[b]));
+    const double d1 = distance_deficit(l2[e], r1[a], r1[b]);
+    worst = std::max(worst, d1 + (f1 == f2 ? d1 : distance_deficit(l2[e], r2[a], r2[b])));
   }
   ts.beta = std::clamp(kBetaGain * worst / tent.width(), kBetaMin, 1.0);
 }
@@ -210,12 +226,18 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
   std::fill(offsets, offsets + nb + 1, 0u);
   std::fill(bin_weight, bin_weight + nb, 0.0);
   std::fill(bin_weight_all, bin_weight_all + nb, 0.0);
+  // Candidates per bin from the triangles' bin spans, as a difference array (two updates per
+  // triangle, no loop over its bins): offsets[k + 1] += 1 where a span starts, offsets[k + 2]
+  // -= 1 after it ends (unsigned wrap-around cancels in the prefix sums).
   for (std::uint32_t i = first; i < end; ++i) {
     const TriangleState& ts = m_tri[i];
     if (!(ts.importance > 0.0)) continue;
-    for (int k = std::max(ts.k_first, k0); k <= std::min(ts.k_last, k1); ++k)
-      ++offsets[std::size_t(k - k0) + 1];
+    const int a = std::max(ts.k_first, k0), b = std::min(ts.k_last, k1);
+    if (a > b) continue;
+    ++offsets[std::size_t(a - k0) + 1];
+    if (b < k1) --offsets[std::size_t(b - k0) + 2];
   }
+  for (int k = 1; k < nb; ++k) offsets[k + 1] += offsets[k];  // the counts per bin
   offsets[0] = base;
   for (int k = 0; k < nb; ++k) offsets[k + 1] += offsets[k];
   // Candidates of every bin in query order (spatially coherent), with their pick weights: the

@@ -167,6 +167,8 @@ class EllipsoidalConnection {
   };
 
   void model_tau(std::size_t i);
+  bool small_against_foci(std::size_t i, const std::array<double, 3>& r1,
+                          const std::array<double, 3>& r2) const;
   void set_triangle_importance(std::size_t i, double importance, bool fine_model,
                                double visible_share);
   bool foci_on_one_side(std::uint32_t slot) const;
