@@ -10,6 +10,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Our code never reads errno after a math call; without -fno-math-errno every std::sqrt is a
+# sqrt instruction plus a branch to the libm call that would set errno for a negative argument
+# (on the per-pair setup's hot loops that branch was ~8 % of the samples). IEEE sqrt is exactly
+# rounded either way: the results are the same bits.
+add_compile_options(-fno-math-errno)
+
 option(ELLIPSIS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ELLIPSIS_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 # Sanitized builds (docs/reliability.md): ELLIPSIS_SANITIZE compiles everything of ours with
