@@ -64,12 +64,13 @@ ConnectionMesh::ConnectionMesh(const PathLengthBvh& b) : bvh(b) {
 // function linear over the triangle with sorted vertex values g0 <= g1 <= g2, the area density
 // rises linearly from g0 to g1 and falls linearly to g2. It is mixed with a uniform density (the
 // true range may start below g0), which keeps the estimator unbiased whatever the triangle.
-EllipsoidalConnection::Tent::Tent(double a, double b, double c) : g0(a), g1(b), g2(c) {
+[[gnu::always_inline]] inline EllipsoidalConnection::Tent::Tent(double a, double b, double c)
+    : g0(a), g1(b), g2(c) {
   const double w = g2 - g0;
   r0 = g1 > g0 ? 1.0 / (w * (g1 - g0)) : 0.0;
   r1 = g2 > g1 ? 1.0 / (w * (g2 - g1)) : 0.0;
 }
-double EllipsoidalConnection::Tent::cdf(double t) const {
+[[gnu::always_inline]] inline double EllipsoidalConnection::Tent::cdf(double t) const {
   if (t <= g0) return 0.0;
   if (t >= g2) return 1.0;
   if (t < g1) return (t - g0) * (t - g0) * r0;
