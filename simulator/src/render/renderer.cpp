@@ -60,10 +60,10 @@ std::vector<PairBlock> slab_blocks(const CaptureGeometry& g, std::size_t first, 
   return blocks;
 }
 
-// The pilot of a budgeted render (render/pass_schedule.h): a spread subset of a slab's blocks,
-// rendered into scratch rows that are thrown away, its seconds scaled to the whole slab. One
-// block in kPilotShare, at most kPilotBlocks: ~1.6 % of the bunny's 4096 pairs, so the three
-// pilot runs cost about 5 % of one pass of 1 and 8 samples.
+// The pilot of a budgeted render (render/pass_schedule.h): a spread subset of a slab's blocks
+// (at least one), rendered into scratch rows that are thrown away, its seconds scaled to the
+// whole slab. One block in kPilotShare, at most kPilotBlocks: 0.8 % of the bunny's 4096 pairs,
+// whose pilot runs (1, 1 and 8 samples) take ~0.04 s.
 class Pilot {
  public:
   static constexpr std::size_t kPilotShare = 16, kPilotBlocks = 32;
@@ -72,6 +72,7 @@ class Pilot {
 
   Pilot(const std::vector<PairBlock>& blocks, std::size_t row_doubles) {
     const std::size_t nb = blocks.size();
+    if (nb == 0) return;
     const std::size_t n = std::clamp<std::size_t>(nb / kPilotShare, 1, kPilotBlocks);
     // Golden-ratio steps over the block index spread the subset over a scan's rows and columns.
     std::vector<char> taken(nb, 0);
@@ -237,8 +238,7 @@ RenderResult render(const RenderConfig& config, const RenderOptions& options,
     const std::size_t first = i * slab_pairs;
     const std::vector<PairBlock> blocks = slab_blocks(geometry, first, slab_pairs);
     film.clear();
-    const std::string label = nslabs > 1 ? fmt::format("laser {}/{}", i + 1, nslabs)
-                                         : (budget > 0 ? "render (first pass)" : "render");
+    const std::string label = nslabs > 1 ? fmt::format("laser {}/{}", i + 1, nslabs) : "render";
     ProgressBar bar(label, blocks.size(), show);
     PassLimits limits;
     limits.budget_seconds = budget;
@@ -248,26 +248,29 @@ RenderResult render(const RenderConfig& config, const RenderOptions& options,
       replay->blocks = blocks.size();
       limits.replay = &*replay;
     }
-    Pilot pilot(blocks, bins * std::size_t(orders));
+    std::optional<Pilot> pilot;  // built when a budget asks for it
     const PassRecord rec = run_passes(
         blocks.size(), limits,
-        [&](long long s) { return pilot.seconds_of_pass(*estimator, config.render.seed, npairs, s); },
+        [&](long long s) {
+          if (!pilot) pilot.emplace(blocks, bins * std::size_t(orders));
+          return pilot->seconds_of_pass(*estimator, config.render.seed, npairs, s);
+        },
         [&](std::uint64_t pass, std::size_t b, long long s) {
           const RandomStreams streams{config.render.seed, pass, npairs};
           estimator->render_block(blocks[b], s, streams, film.row(blocks[b].first_pair - first));
           if (pass == 0) bar.advance();
         });
     bar.finish();
+    // Each block by its own sample total (the blocks of a last, partial pass have one more).
+    const std::vector<long long> block_samples = rec.block_samples();
     if (i == 0) {
       stats.passes = (long long)rec.complete_passes();
       stats.work_units = rec.units;
-      const std::vector<long long> held = rec.block_samples();
-      stats.samples_per_point = rec.min_samples();
-      stats.samples_per_point_max = held.empty() ? 0 : *std::max_element(held.begin(), held.end());
+      const auto [fewest, most] = std::minmax_element(block_samples.begin(), block_samples.end());
+      stats.samples_per_point = fewest == block_samples.end() ? 0 : *fewest;
+      stats.samples_per_point_max = most == block_samples.end() ? 0 : *most;
       stats.pass_samples = rec.samples;
     }
-    // Each block by its own sample total (the blocks of a last, partial pass have one more).
-    const std::vector<long long> block_samples = rec.block_samples();
     std::vector<double> block_norm(blocks.size());
     for (std::size_t b = 0; b < blocks.size(); ++b) block_norm[b] = 1.0 / double(block_samples[b]);
     std::vector<double> pair_norm(slab_pairs);
