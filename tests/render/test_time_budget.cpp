@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <set>
+#include <stdexcept>
 
 #include "ellipsis/core/parallel.h"
 
@@ -226,6 +227,10 @@ TEST(TimeBudget, SamePassesSameResultWhateverTheThreads) {
       EXPECT_EQ(again.stats.pass_samples, timed.stats.pass_samples) << method;
       EXPECT_TRUE(again.capture.H == timed.capture.H) << method << ", " << threads << " threads";
     }
+    // A unit count is a pass record's half: alone it is refused, not taken for one pass.
+    RenderOptions half{1, false};
+    half.work_units = units;
+    EXPECT_THROW(render(c, half), std::invalid_argument) << method;
     // However loaded the machine, also fixed passes with a partial fourth one, and a first pass
     // cut short (the blocks it did not reach get the one-sample floor).
     for (const std::uint64_t u : {std::uint64_t(3 * 64 + 17), std::uint64_t(40)}) {

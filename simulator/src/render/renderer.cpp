@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 
 #include "ellipsis/core/parallel.h"
 #include "ellipsis/core/progress.h"
@@ -179,6 +180,9 @@ Capture render_header(const RenderConfig& config) {
 RenderResult render(const RenderConfig& config, const RenderOptions& options,
                     const SlabSink& sink, const OrderSlabSink& order_sink) {
   require_estimator(config.render);
+  if (options.work_units > 0 && options.pass_samples.empty())
+    throw std::invalid_argument(
+        "RenderOptions::work_units replays a pass record: it needs pass_samples too");
   // Sized before anything is allocated (memory_plan.h): refused with the keys to change.
   const bool by_slab = renders_by_slab(config);
   check_render_fits(config, by_slab && sink);
