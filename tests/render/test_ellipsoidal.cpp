@@ -152,6 +152,17 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideKeepTheMean) {
     const BinStats a = replicate(guided, 12, point), b = replicate(plain, 12, point);
     expect_same_mean(a, b, "point " + std::to_string(point));
   }
+  // pair_allocation moves samples between scan points: a corner point (fewer than `samples`
+  // per bin) and a central one (more) keep their means.
+  RenderConfig per_point = guided;
+  const RenderConfig same_share = parse(
+      low_res_bunny(6, "method: ellipsoidal, samples: 16, pair_allocation: false, guide_rays: " +
+                           std::to_string(rays)),
+      ELLIPSIS_SOURCE_DIR);
+  for (int point : {0, 14}) {
+    const BinStats a = replicate(per_point, 12, point), b = replicate(same_share, 12, point);
+    expect_same_mean(a, b, "pair allocation, point " + std::to_string(point));
+  }
 }
 
 // The seed-pair error of a whole capture: relative L2 (||A - B|| / sqrt 2 / ||mean||) and the
@@ -196,6 +207,7 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   const SeedPairError prop = seed_pair_error(config(", guide_rays: 0"));
   const SeedPairError both_prop = seed_pair_error(config(", allocation: proportional"));
   const SeedPairError both = seed_pair_error(config(""));
+  const SeedPairError same_share = seed_pair_error(config(", pair_allocation: false"));
   std::printf(
       "seed-pair rel L2 / tail: plain %.4f / %.3f, guide %.4f / %.3f, proportional %.4f / %.3f, "
       "guide + proportional %.4f / %.3f, guide + deviation %.4f / %.3f\n",
@@ -209,6 +221,10 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   // about the same rel L2.
   EXPECT_LT(both.p999, 0.9 * both_prop.p999);
   EXPECT_LT(both.rel_l2, 1.1 * both_prop.rel_l2);
+  // Samples across scan points by their estimated deviation: a lower rel L2 than the same
+  // share for every point.
+  std::printf("same share per scan point: %.4f / %.3f\n", same_share.rel_l2, same_share.p999);
+  EXPECT_LT(both.rel_l2, 0.97 * same_share.rel_l2);
 }
 
 TEST(EllipsoidalHardCases, PatchPlaneThroughTheScanPointsNormalLine) {

@@ -65,6 +65,12 @@ constexpr double kSampleRelVariance = 0.3;
 // v is floored there: a bin the guide thinks all but hidden gets at most ~30 x its share.
 constexpr double kMinVisibleShare = 1e-3;
 
+// render.pair_allocation: a pair's samples per bin stay within these shares of render.samples
+// (a pair whose guess is far off still gets a fair share), and the reference is the mean over
+// this many spread pairs (~1.5 % of a 64 x 64 scan's setups).
+constexpr double kPairShareMin = 0.25, kPairShareMax = 4.0;
+constexpr std::size_t kPairAllocationProbes = 64;
+
 // Latin-hypercube pairing of a bin's arc numbers, up to this many samples per bin (beyond,
 // plain uniform numbers, so the per-thread memory stays bounded).
 constexpr long long kMaxArcStrata = 1 << 14;
@@ -105,6 +111,7 @@ class EllipsoidalEstimator final : public Estimator {
     m_visibility = choose_visibility(config);
     m_allocation = ellipsoidal_options(config).allocation;
     m_clustered = (long long)n > ellipsoidal_options(config).cluster_above;
+    m_pair_allocation = ellipsoidal_options(config).pair_allocation;
     // The guides are built from rays whenever occlusion is possible, also under the convex
     // shortcut, so the shortcuts change no random decision (tests compare them sample for
     // sample). A planar scene needs none: every centroid is visible, the weights would all be 1.
@@ -118,6 +125,13 @@ class EllipsoidalEstimator final : public Estimator {
   }
 
   const char* name() const override { return "ellipsoidal"; }
+
+  // After the guides: the reference of render.pair_allocation.
+  void prepare() {
+    if (m_pair_allocation && m_allocation != EllipsoidalOptions::Allocation::Uniform &&
+        m_min_order <= 3)
+      m_weight_per_bin = mean_weight_per_bin();
+  }
 
   void render_block(const PairBlock& block, long long samples, const RandomStreams& streams,
                     double* rows) const override {
@@ -134,10 +148,9 @@ class EllipsoidalEstimator final : public Estimator {
   }
 
  private:
-  void render_pair(std::size_t pair, long long samples, Pcg32& rng, double* row) const {
-    if (m_scene.triangle_count() == 0) return;
-    Scratch& sc = m_scratch.local();
-    EllipsoidalConnection& conn = sc.connection;
+  // Builds the connection's choice for `pair` into conn; false when its scene reaches no bin.
+  bool setup_pair(EllipsoidalConnection& conn, std::size_t pair) const {
+    if (m_scene.triangle_count() == 0) return false;
     const std::size_t li = m_geometry.laser_of_pair(pair), si = m_geometry.sensor_of_pair(pair);
     const WallSpot& l = m_geometry.lasers.spots[li];
     const WallSpot& s = m_geometry.sensors.spots[si];
@@ -149,9 +162,11 @@ class EllipsoidalEstimator final : public Estimator {
     const PathLengthRange reach = path_length_bounds_fast(l.p, s.p, m_bvh.bounds());
     const int k0 = std::max(0, int(std::floor((reach.min - t0) / dt)));
     const int k1 = std::min(m_geometry.bins - 1, int(std::floor((reach.max - t0) / dt)));
-    if (k0 > k1) return;
+    if (k0 > k1) return false;
 
-    const auto importance_of = [&](std::uint32_t id) {
+    // By value: the two-level choice keeps it to open clusters while the pair is sampled, after
+    // this function has returned (l and s are the capture geometry's spots).
+    const auto importance_of = [this, li, si, one_leg, &l, &s](std::uint32_t id) {
       const double ws = m_sensor_guide.weight(si, id);
       const double wl =
           one_leg ? 1.0 : (m_laser_guide.empty() ? 1.0 : m_laser_guide.weight(li, id));
@@ -161,23 +176,47 @@ class EllipsoidalEstimator final : public Estimator {
       return TriangleImportance{m_mesh.area[id] * proxy(id, l, s) * ws * wl, fine, ws * wl};
     };
     build_choice(conn, l, s, t0, dt, k0, k1, importance_of);
+    return true;
+  }
 
-    // Samples: `samples` per bin on average, allocated by render.allocation (every bin with
-    // signal keeps at least one sample, so each stays unbiased).
-    int active = 0;
-    double wtotal = 0.0;
-    for (int k = k0; k <= k1; ++k) {
+  // The bins of the pair conn was set up for with an allocation weight, and their sum.
+  void allocation_totals(const EllipsoidalConnection& conn, int* active, double* wtotal) const {
+    *active = 0;
+    *wtotal = 0.0;
+    for (int k = conn.first_bin(); k <= conn.last_bin(); ++k) {
       const double w = allocation_weight(conn, k);
       if (!(w > 0.0)) continue;
-      ++active;
-      wtotal += w;
+      ++*active;
+      *wtotal += w;
     }
+  }
+
+  void render_pair(std::size_t pair, long long samples, Pcg32& rng, double* row) const {
+    Scratch& sc = m_scratch.local();
+    EllipsoidalConnection& conn = sc.connection;
+    if (!setup_pair(conn, pair)) return;
+    const WallSpot& l = m_geometry.lasers.spots[m_geometry.laser_of_pair(pair)];
+    const WallSpot& s = m_geometry.sensors.spots[m_geometry.sensor_of_pair(pair)];
+    const bool one_leg = l.p == s.p;
+
+    // Samples: `samples` per bin on average, allocated by render.allocation (every bin with
+    // signal keeps at least one sample, so each stays unbiased); with render.pair_allocation
+    // the pair's total follows its estimated deviation against the scan's mean (Neyman across
+    // pairs), between kPairShareMin and kPairShareMax of `samples` per bin.
+    int active = 0;
+    double wtotal = 0.0;
+    allocation_totals(conn, &active, &wtotal);
     if (active == 0) return;
     const bool proportional =
         m_allocation != EllipsoidalOptions::Allocation::Uniform && wtotal > 0.0 && samples > 1;
-    const double spare = double(samples - 1) * double(active);  // beyond one per active bin
+    double per_bin = double(samples);
+    if (proportional && m_weight_per_bin > 0.0)
+      per_bin = std::clamp(double(samples) * wtotal / (double(active) * m_weight_per_bin),
+                           std::max(1.0, kPairShareMin * double(samples)),
+                           kPairShareMax * double(samples));
+    const double spare = (per_bin - 1.0) * double(active);  // beyond one per active bin
     double carry = 0.0;
-    for (int k = k0; k <= k1; ++k) {
+    for (int k = conn.first_bin(); k <= conn.last_bin(); ++k) {
       const double w = allocation_weight(conn, k);
       if (!(w > 0.0)) continue;
       long long n = samples;
@@ -190,6 +229,28 @@ class EllipsoidalEstimator final : public Estimator {
       }
       row[k] += double(samples) / double(n) * sample_bin(sc, k, l, s, one_leg, n, rng);
     }
+  }
+
+  // render.pair_allocation's reference: the mean allocation weight per reachable bin over a
+  // spread subset of the pairs (golden-ratio steps over the pair index), built like a pass's
+  // setups; 0 (off) when none reaches a bin.
+  double mean_weight_per_bin() const {
+    const std::size_t pairs = m_geometry.pairs();
+    const std::size_t n = std::min<std::size_t>(pairs, kPairAllocationProbes);
+    EllipsoidalConnection conn(m_mesh);
+    double weight = 0.0;
+    long long bins = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double g = std::fmod(0.5 + double(i) * 0.6180339887498949, 1.0);
+      const std::size_t pair = std::min(pairs - 1, std::size_t(g * double(pairs)));
+      if (!setup_pair(conn, pair)) continue;
+      int active = 0;
+      double wtotal = 0.0;
+      allocation_totals(conn, &active, &wtotal);
+      weight += wtotal;
+      bins += active;
+    }
+    return bins > 0 ? weight / double(bins) : 0.0;
   }
 
   // The connection's choice for the pair (l, s): its triangles (or clusters, above
@@ -300,6 +361,8 @@ class EllipsoidalEstimator final : public Estimator {
   std::vector<Vec3> m_normal, m_centroid;
   EllipsoidalOptions::Allocation m_allocation = EllipsoidalOptions::Allocation::Deviation;
   bool m_clustered = false;                       // render.cluster_above: the two-level choice
+  bool m_pair_allocation = true;                  // render.pair_allocation
+  double m_weight_per_bin = 0.0;                  // its reference (0: off)
   VisibilityGuide m_sensor_guide, m_laser_guide;  // the laser guide only for l != s
   VisibilityMode m_visibility = VisibilityMode::Rays;
   std::unique_ptr<LongerPaths> m_paths;
@@ -310,7 +373,9 @@ class EllipsoidalEstimator final : public Estimator {
 const EstimatorRegistrar registrar{
     "ellipsoidal", "ellipsoidal path connections: every sample lands exactly in its time bin",
     [](const EstimatorInputs& in) -> std::unique_ptr<Estimator> {
-      return std::make_unique<EllipsoidalEstimator>(in);
+      auto e = std::make_unique<EllipsoidalEstimator>(in);
+      e->prepare();
+      return e;
     }};
 
 }  // namespace

@@ -32,6 +32,8 @@ EllipsoidalOptions parse_ellipsoidal_options(const ConfigNode& render) {
                         {kAllocationNames[0], kAllocationNames[1], kAllocationNames[2]});
   for (int i = 0; i < 3; ++i)
     if (allocation == kAllocationNames[i]) o.allocation = EllipsoidalOptions::Allocation(i);
+  // pair_allocation (default true): samples across scan points by their estimated deviation.
+  o.pair_allocation = render.get_bool("pair_allocation", true);
   // guide_rays (default 1.5e6, 0 = off): budget of the visibility guide.
   o.guide_rays = render.get_int("guide_rays", kDefaultGuideRays, 0, kMaxGuideRays);
   // cluster_above (default 32768): triangle count above which the two-level choice is used.
@@ -42,6 +44,7 @@ EllipsoidalOptions parse_ellipsoidal_options(const ConfigNode& render) {
 void EllipsoidalOptions::write(YamlWriter& w) const {
   w.key("visibility_shortcuts").value(visibility_shortcuts);
   w.key("allocation").value(kAllocationNames[int(allocation)]);
+  w.key("pair_allocation").value(pair_allocation);
   w.key("guide_rays").value(guide_rays);
   w.key("cluster_above").value(cluster_above);
 }
