@@ -195,8 +195,8 @@ SeedPairError seed_pair_error(const RenderConfig& base) {
 
 TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   // Seed-pair errors of the whole capture, with and without each strategy, at equal samples,
-  // 16 x 16 scan, 5 mm bins. Measured (rel L2, tail): plain 6.3 %, guide 5.3 %, proportional
-  // 4.6 %; guide + proportional 2.4 %, 71 %; guide + deviation (the default) 2.5 %, 48 %
+  // 16 x 16 scan, 5 mm bins. Measured (rel L2, tail): plain 6.9 %, guide 6.0 %, proportional
+  // 4.4 %; guide + proportional 2.4 %, 72 %; guide + deviation (the default) 2.6 %, 46 %
   // (docs/bench.md has the full-size numbers).
   auto config = [](const std::string& keys) {
     return parse(low_res_bunny(16, "method: ellipsoidal, samples: 8" + keys, 320),
@@ -207,7 +207,6 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   const SeedPairError prop = seed_pair_error(config(", guide_rays: 0"));
   const SeedPairError both_prop = seed_pair_error(config(", allocation: proportional"));
   const SeedPairError both = seed_pair_error(config(""));
-  const SeedPairError same_share = seed_pair_error(config(", pair_allocation: false"));
   std::printf(
       "seed-pair rel L2 / tail: plain %.4f / %.3f, guide %.4f / %.3f, proportional %.4f / %.3f, "
       "guide + proportional %.4f / %.3f, guide + deviation %.4f / %.3f\n",
@@ -221,10 +220,22 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   // about the same rel L2.
   EXPECT_LT(both.p999, 0.9 * both_prop.p999);
   EXPECT_LT(both.rel_l2, 1.1 * both_prop.rel_l2);
-  // Samples across scan points by their estimated deviation: a lower rel L2 than the same
+}
+
+TEST(Ellipsoidal, AllocationAndVisibilityGuideAcrossScanPointsLowerTheError) {
+  // Samples across scan points by their estimated deviation (render.pair_allocation) on a scan
+  // wide enough for the points' signals to differ (1.2 m, the bunny's signal norms then spread
+  // ~20x): seed-pair rel L2 at equal samples. Measured: 1.87 % against 2.52 % with the same
   // share for every point.
-  std::printf("same share per scan point: %.4f / %.3f\n", same_share.rel_l2, same_share.p999);
-  EXPECT_LT(both.rel_l2, 0.97 * same_share.rel_l2);
+  std::string text = low_res_bunny(16, "method: ellipsoidal, samples: 8", 320);
+  const std::string narrow = "extent: [0.6, 0.6]";
+  text.replace(text.find(narrow), narrow.size(), "extent: [1.2, 1.2]");
+  const RenderConfig by_point = parse(text, ELLIPSIS_SOURCE_DIR);
+  const RenderConfig same = parse(  // the render map's closing brace is the last one
+      text.substr(0, text.rfind('}')) + ", pair_allocation: false}\n", ELLIPSIS_SOURCE_DIR);
+  const SeedPairError a = seed_pair_error(by_point), b = seed_pair_error(same);
+  std::printf("seed-pair rel L2: by scan point %.4f, same share %.4f\n", a.rel_l2, b.rel_l2);
+  EXPECT_LT(a.rel_l2, 0.85 * b.rel_l2);
 }
 
 TEST(EllipsoidalHardCases, PatchPlaneThroughTheScanPointsNormalLine) {

@@ -67,9 +67,10 @@ constexpr double kMinVisibleShare = 1e-3;
 
 // render.pair_allocation: a pair's samples per bin stay within these shares of render.samples
 // (a pair whose guess is far off still gets a fair share), and the reference is the mean over
-// this many spread pairs (~1.5 % of a 64 x 64 scan's setups).
+// one pair in kPairProbeShare, between kMinPairProbes and kMaxPairProbes, spread over the
+// capture (64 on a 64 x 64 scan: 1.6 % of a pass's setups).
 constexpr double kPairShareMin = 0.25, kPairShareMax = 4.0;
-constexpr std::size_t kPairAllocationProbes = 64;
+constexpr std::size_t kPairProbeShare = 16, kMinPairProbes = 8, kMaxPairProbes = 64;
 
 // Latin-hypercube pairing of a bin's arc numbers, up to this many samples per bin (beyond,
 // plain uniform numbers, so the per-thread memory stays bounded).
@@ -232,11 +233,12 @@ class EllipsoidalEstimator final : public Estimator {
   }
 
   // render.pair_allocation's reference: the mean allocation weight per reachable bin over a
-  // spread subset of the pairs (golden-ratio steps over the pair index), built like a pass's
-  // setups; 0 (off) when none reaches a bin.
+  // spread subset of the pairs (golden-ratio steps over the pair index; a pair may come twice
+  // in a small capture), built like a pass's setups; 0 (off) when none reaches a bin.
   double mean_weight_per_bin() const {
     const std::size_t pairs = m_geometry.pairs();
-    const std::size_t n = std::min<std::size_t>(pairs, kPairAllocationProbes);
+    const std::size_t n = std::min(
+        pairs, std::clamp<std::size_t>(pairs / kPairProbeShare, kMinPairProbes, kMaxPairProbes));
     EllipsoidalConnection conn(m_mesh);
     double weight = 0.0;
     long long bins = 0;

@@ -16,6 +16,16 @@ namespace {
 // Floor of a candidate's area share by its tau-overlap share: keeps p_j > 0 where the tent
 // model says a triangle has no area in a bin it does reach.
 constexpr double kOverlapFloor = 0.05;
+
+// The tent's blind spot: below its lowest vertex value g0 (where the exact range starts when
+// the closest point is inside the triangle or on an edge) the tent has no mass, but the area
+// density there is about the triangle's mean, 1 / span (a smooth minimum). The part of a bin's
+// overlap below g0 therefore counts at the uniform share, and the bin's tau density is that
+// much uniform. Without it such a bin's few picks carried 20x their weight (a bunny bin at
+// 21x its neighbours, seed-pair rel L2 12 % instead of 2.4 %).
+double gap_share(double lo, double hi, double g0, double inv_span) {
+  return std::max(0.0, std::min(hi, g0) - lo) * inv_span;
+}
 // The tent fits when the path length is nearly linear over the triangle: the triangle is
 // small against its distance to both foci (the model's error is second order in that ratio)...
 constexpr double kTentSmall = 0.1;
@@ -260,7 +270,7 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
         const double t_lo = cdf_lo >= 0.0 ? cdf_lo : ts.tent.cdf(lo);
         const double t_hi = ts.tent.cdf(hi);
         cdf_lo = t_hi;
-        share = (t_hi - t_lo) + kOverlapFloor * share;
+        share = (t_hi - t_lo) + kOverlapFloor * share + gap_share(lo, hi, ts.tent.g0, inv_span);
       }
       const double w = len > 0.0 ? ts.importance * share : 0.0;
       m_cands[m_fill[std::size_t(k - k0)]++] = {i, w, 0.0};
@@ -327,13 +337,17 @@ EllipsoidalConnection::Overlap EllipsoidalConnection::overlap(std::size_t i, int
   if (ts.use_tent) {
     o.tent_lo = ts.tent.cdf(o.lo);
     o.tent_mass = ts.tent.cdf(hi) - o.tent_lo;
+    const double inv_span = 1.0 / std::max(r.max - r.min, 1e-300);
+    const double gap = gap_share(o.lo, hi, ts.tent.g0, inv_span);
+    const double weight = o.tent_mass + kOverlapFloor * o.len * inv_span + gap;
+    o.beta = o.tent_mass > 0.0 ? std::max(ts.beta, weight > 0.0 ? gap / weight : 0.0) : 1.0;
   }
   return o;
 }
 
 double EllipsoidalConnection::pdf_tau(const TriangleState& ts, const Overlap& o, double tau) const {
-  // Uniform share of the tau density: the triangle's, or all of it without a tent mass.
-  const double beta = o.tent_mass > 0.0 ? ts.beta : 1.0;
+  // Uniform share of the tau density in this bin (overlap()).
+  const double beta = o.beta;
   return beta / o.len + (beta < 1.0 ? (1.0 - beta) * ts.tent.pdf(tau) / o.tent_mass : 0.0);
 }
 
@@ -362,7 +376,7 @@ bool EllipsoidalConnection::sample_triangle(std::uint32_t c0, std::uint32_t c1, 
   const Overlap o = overlap(c.index, k);
   const double c_lo = j > c0 ? m_cands[j - 1].cdf : 0.0;
   const double v = std::clamp((u - c_lo) / c.p, 0.0, 1.0);
-  const double beta = o.tent_mass > 0.0 ? ts.beta : 1.0;
+  const double beta = o.beta;
   // tau from the mixture beta * uniform + (1 - beta) * tent, restricted to the overlap.
   double tau;
   if (v < beta) {

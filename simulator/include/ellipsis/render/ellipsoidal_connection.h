@@ -155,6 +155,7 @@ class EllipsoidalConnection {
   struct Overlap {
     double lo = 0, len = 0;             // [lo, lo + len]
     double tent_lo = 0, tent_mass = 0;  // tent CDF at lo, and its mass over the overlap
+    double beta = 1;                    // uniform share of the tau density in this bin
   };
   struct TriangleState {
     Tent tent;

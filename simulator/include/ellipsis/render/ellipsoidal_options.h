@@ -24,7 +24,7 @@ struct EllipsoidalOptions final : EstimatorOptions {
   // pair_allocation (default true; not with uniform): a scan point's samples follow its
   // estimated standard deviation (the sum of its bins' allocation weights) against the scan's
   // mean, between 1/4 and 4 x `samples` per bin, so that `samples` stays about the mean (Neyman
-  // allocation across scan points; the reference mean comes from 64 spread scan points).
+  // allocation across scan points; the reference mean comes from spread scan points).
   bool pair_allocation = true;
   // guide_rays (with visibility): at most this many rays from a coarse lattice of scan points to
   // the triangles' centroids, which steer the triangle choice away from hidden triangles (an
