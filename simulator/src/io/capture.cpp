@@ -4,9 +4,8 @@
 
 #include <algorithm>
 
-#include "ellipsis/core/memory_budget.h"
-
 #include "ellipsis/core/error.h"
+#include "ellipsis/core/memory_budget.h"
 
 namespace ellipsis {
 

@@ -41,6 +41,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ellipsis/core/spread_subset.h"
 #include "ellipsis/geometry/bvh.h"
 #include "ellipsis/render/ellipsoidal_connection.h"
 #include "ellipsis/render/ellipsoidal_options.h"
@@ -91,6 +92,10 @@ class EllipsoidalEstimator final : public Estimator {
     m_paths = make_ellipsoidal_paths(in, m_mesh);
     m_min_order = in.config.render.min_order;
     m_orders = std::size_t(in.config.render.orders());
+    // After the guides and the orders: the reference of render.pair_allocation.
+    if (m_pair_allocation && m_allocation != EllipsoidalOptions::Allocation::Uniform &&
+        m_min_order <= 3)
+      m_weight_per_bin = mean_weight_per_bin();
   }
 
   EllipsoidalEstimator(const Scene& scene, const EmbreeScene& rays, const CaptureGeometry& g,
@@ -126,13 +131,6 @@ class EllipsoidalEstimator final : public Estimator {
   }
 
   const char* name() const override { return "ellipsoidal"; }
-
-  // After the guides: the reference of render.pair_allocation.
-  void prepare() {
-    if (m_pair_allocation && m_allocation != EllipsoidalOptions::Allocation::Uniform &&
-        m_min_order <= 3)
-      m_weight_per_bin = mean_weight_per_bin();
-  }
 
   void render_block(const PairBlock& block, long long samples, const RandomStreams& streams,
                     double* rows) const override {
@@ -233,18 +231,16 @@ class EllipsoidalEstimator final : public Estimator {
   }
 
   // render.pair_allocation's reference: the mean allocation weight per reachable bin over a
-  // spread subset of the pairs (golden-ratio steps over the pair index; a pair may come twice
-  // in a small capture), built like a pass's setups; 0 (off) when none reaches a bin.
+  // spread subset of the pairs (core/spread_subset.h), built like a pass's setups; 0 (off) when
+  // none reaches a bin.
   double mean_weight_per_bin() const {
     const std::size_t pairs = m_geometry.pairs();
-    const std::size_t n = std::min(
-        pairs, std::clamp<std::size_t>(pairs / kPairProbeShare, kMinPairProbes, kMaxPairProbes));
+    const std::size_t n =
+        std::clamp<std::size_t>(pairs / kPairProbeShare, kMinPairProbes, kMaxPairProbes);
     EllipsoidalConnection conn(m_mesh);
     double weight = 0.0;
     long long bins = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double g = std::fmod(0.5 + double(i) * 0.6180339887498949, 1.0);
-      const std::size_t pair = std::min(pairs - 1, std::size_t(g * double(pairs)));
+    for (const std::size_t pair : spread_subset(pairs, n)) {
       if (!setup_pair(conn, pair)) continue;
       int active = 0;
       double wtotal = 0.0;
@@ -375,9 +371,7 @@ class EllipsoidalEstimator final : public Estimator {
 const EstimatorRegistrar registrar{
     "ellipsoidal", "ellipsoidal path connections: every sample lands exactly in its time bin",
     [](const EstimatorInputs& in) -> std::unique_ptr<Estimator> {
-      auto e = std::make_unique<EllipsoidalEstimator>(in);
-      e->prepare();
-      return e;
+      return std::make_unique<EllipsoidalEstimator>(in);
     }};
 
 }  // namespace

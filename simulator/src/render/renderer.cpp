@@ -12,6 +12,7 @@
 
 #include "ellipsis/core/parallel.h"
 #include "ellipsis/core/progress.h"
+#include "ellipsis/core/spread_subset.h"
 #include "ellipsis/core/version.h"
 #include "ellipsis/io/scene_info.h"
 #include "ellipsis/render/estimator.h"
@@ -75,15 +76,9 @@ class Pilot {
     const std::size_t nb = blocks.size();
     if (nb == 0) return;
     const std::size_t n = std::clamp<std::size_t>(nb / kPilotShare, 1, kPilotBlocks);
-    // Golden-ratio steps over the block index spread the subset over a scan's rows and columns.
-    std::vector<char> taken(nb, 0);
     std::size_t total = 0, pilot = 0;
     for (const PairBlock& b : blocks) total += b.count;
-    for (std::size_t i = 0; m_blocks.size() < n; ++i) {
-      const double g = std::fmod(0.5 + double(i) * 0.6180339887498949, 1.0);
-      const std::size_t b = std::min(nb - 1, std::size_t(g * double(nb)));
-      if (taken[b]) continue;
-      taken[b] = 1;
+    for (const std::size_t b : spread_subset(nb, n)) {
       m_blocks.push_back(blocks[b]);
       m_offset.push_back(pilot * row_doubles);
       pilot += blocks[b].count;
