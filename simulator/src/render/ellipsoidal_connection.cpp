@@ -237,20 +237,11 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
   std::fill(offsets, offsets + nb + 1, 0u);
   std::fill(bin_weight, bin_weight + nb, 0.0);
   std::fill(bin_weight_all, bin_weight_all + nb, 0.0);
-  // Candidates per bin from the triangles' bin spans, as a difference array (two updates per
-  // triangle, no loop over its bins): offsets[k + 1] += 1 where a span starts, offsets[k + 2]
-  // -= 1 after it ends (unsigned wrap-around cancels in the prefix sums).
   for (std::uint32_t i = first; i < end; ++i) {
     const TriangleState& ts = m_tri[i];
-    if (!(ts.importance > 0.0)) continue;
-    const int a = std::max(ts.k_first, k0), b = std::min(ts.k_last, k1);
-    if (a > b) continue;
-    ++offsets[std::size_t(a - k0) + 1];
-    if (b < k1) --offsets[std::size_t(b - k0) + 2];
+    if (ts.importance > 0.0) add_span(ts.k_first, ts.k_last, k0, k1, offsets);
   }
-  for (int k = 1; k < nb; ++k) offsets[k + 1] += offsets[k];  // the counts per bin
-  offsets[0] = base;
-  for (int k = 0; k < nb; ++k) offsets[k + 1] += offsets[k];
+  close_spans(offsets, nb, base);
   // Candidates of every bin in query order (spatially coherent), with their pick weights: the
   // importance times the triangle's area share in the bin.
   m_cands.resize(offsets[nb]);
@@ -279,6 +270,24 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
     }
   }
   normalise_bins(offsets, bin_weight, nb);
+}
+
+// Candidates per bin from the candidates' bin spans, as a difference array (two updates per
+// span, no loop over its bins): offsets[k + 1] += 1 where a span starts, offsets[k + 2] -= 1
+// after it ends (unsigned wrap-around cancels in the prefix sums). offsets[0..nb] start at 0.
+void EllipsoidalConnection::add_span(int k_first, int k_last, int k0, int k1,
+                                     std::uint32_t* offsets) {
+  const int a = std::max(k_first, k0), b = std::min(k_last, k1);
+  if (a > b) return;
+  ++offsets[std::size_t(a - k0) + 1];
+  if (b < k1) --offsets[std::size_t(b - k0) + 2];
+}
+
+// The spans' difference array into CSR offsets (absolute: from `base`).
+void EllipsoidalConnection::close_spans(std::uint32_t* offsets, int nb, std::uint32_t base) {
+  for (int k = 1; k < nb; ++k) offsets[k + 1] += offsets[k];  // the counts per bin
+  offsets[0] = base;
+  for (int k = 0; k < nb; ++k) offsets[k + 1] += offsets[k];
 }
 
 // Pick probabilities p_j = w_j / sum w and their running sums. Candidates with w_j = 0 (a

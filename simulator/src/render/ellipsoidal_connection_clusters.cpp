@@ -132,12 +132,11 @@ void EllipsoidalConnection::set_cluster_importance(std::size_t i, double importa
 void EllipsoidalConnection::build_cluster_choices() {
   const int nb = m_k1 - m_k0 + 1;
   const std::size_t nc = m_cluster_ids.size();
-  for (std::size_t i = 0; i < nc; ++i) {
-    if (!(m_cluster_importance[i] > 0.0)) continue;
-    for (int k = m_cluster_state[i].k_first; k <= m_cluster_state[i].k_last; ++k)
-      ++m_bin_cands[std::size_t(k - m_k0) + 1];
-  }
-  for (int k = 0; k < nb; ++k) m_bin_cands[k + 1] += m_bin_cands[k];
+  for (std::size_t i = 0; i < nc; ++i)
+    if (m_cluster_importance[i] > 0.0)
+      add_span(m_cluster_state[i].k_first, m_cluster_state[i].k_last, m_k0, m_k1,
+               m_bin_cands.data());
+  close_spans(m_bin_cands.data(), nb, 0);
   m_cands.resize(m_bin_cands[nb]);
   m_fill.assign(m_bin_cands.begin(), m_bin_cands.end() - 1);
   for (std::size_t i = 0; i < nc; ++i) {

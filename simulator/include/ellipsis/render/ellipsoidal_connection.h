@@ -184,6 +184,8 @@ class EllipsoidalConnection {
   void build_bins(std::uint32_t first, std::uint32_t end, int k0, int k1, std::uint32_t* offsets,
                   double* bin_weight, double* bin_weight_all);
   void normalise_bins(const std::uint32_t* offsets, const double* bin_weight, int nb);
+  static void add_span(int k_first, int k_last, int k0, int k1, std::uint32_t* offsets);
+  static void close_spans(std::uint32_t* offsets, int nb, std::uint32_t base);
   bool sample_triangle(std::uint32_t c0, std::uint32_t c1, int k, double u, double u_arc,
                        double p_outer, ConnectionSample* out);
   // The two-level parts (ellipsoidal_connection_clusters.cpp).
