@@ -53,6 +53,25 @@ TEST(PassSchedule, FitsTheUnitsLeftToTheTimeLeft) {
   EXPECT_GE(noisy.setup, 0.0);
 }
 
+// A segment's samples: the fit rounded to the nearest whole sample, so the half sample one
+// segment leaves goes to the next fit (floor lost up to a sample in each and the last segments
+// made up for all of them).
+TEST(PassSchedule, SegmentsRoundTheirFitToTheNearestSample) {
+  const UnitCost cost{1e-3, 2e-4};
+  // 100 units in 0.9 s: kFill x 9 ms per unit, (8.55 ms - 1 ms) / 0.2 ms = 37.75 samples.
+  const double fit = (kFill * 0.9 / 100.0 - cost.setup) / cost.per_sample;
+  EXPECT_EQ(nearest_units(cost, 100, 0.9), (long long)std::floor(fit + 0.5));
+  EXPECT_EQ(fit_units(cost, 100, 0.9), (long long)std::floor(fit));
+  EXPECT_EQ(nearest_units(cost, 100, 0.9), 38);
+  EXPECT_EQ(fit_units(cost, 100, 0.9), 37);
+  // Below half a sample nothing, never a negative count.
+  EXPECT_EQ(nearest_units(UnitCost{1e-3, 1.0}, 1, (1e-3 + 0.49) / kFill), 0);
+  EXPECT_EQ(nearest_units(UnitCost{1e-3, 1.0}, 1, (1e-3 + 0.51) / kFill), 1);
+  EXPECT_EQ(nearest_units(cost, 100, 0.01), 0);
+  EXPECT_EQ(nearest_units(UnitCost{0.0, 0.0}, 100, 1.0), 0);
+  EXPECT_EQ(nearest_units(cost, 0, 1.0), 0);
+}
+
 // The layout: every block in one segment, visited segment by segment in increasing index; on a
 // 64 x 64 confocal scan (a block per scan point) every segment is spread over the rows and
 // columns (a block index modulo 16 would give each segment 4 columns only).

@@ -135,6 +135,13 @@ long long fit_units(const UnitCost& cost, std::size_t units, double seconds_left
   return (long long)std::min(std::floor(room / cost.per_sample), double(kSampleCeiling));
 }
 
+long long nearest_units(const UnitCost& cost, std::size_t units, double seconds_left) {
+  if (units == 0 || !(cost.per_sample > 0.0)) return 0;
+  const double fit = (kFill * seconds_left / double(units) - cost.setup) / cost.per_sample;
+  if (!(fit > 0.0)) return 0;
+  return (long long)std::min(std::floor(fit + 0.5), double(kSampleCeiling));
+}
+
 UnitCost pilot_cost(double t1, double ts, long long s, std::size_t blocks) {
   const double n = double(std::max<std::size_t>(blocks, 1));
   const double k = double(std::max(s, 2ll));
@@ -199,7 +206,7 @@ PassRecord run_passes(std::size_t blocks, const PassLimits& limits,
     const std::size_t n = layout.count(g), begin = layout.start(g);
     // Plan the rest of this pass (this segment and the ones after it) into the time left.
     const double left = limits.budget_seconds - seconds_since(t0);
-    long long s = fit_units(cost, blocks - begin, left);
+    long long s = nearest_units(cost, blocks - begin, left);
     if (pass == 0) s = std::max(s, 1ll);
     if (s < 1) break;
     rec.samples.push_back(s);

@@ -15,9 +15,10 @@
 // are fitted to it, because every pass repeats each pair's setup (on the bunny a 1-sample pass
 // costs about five more samples), so B is best spent in one pass: a pilot first times a spread
 // subset of the blocks at 1 and at more samples, which gives a block's cost as
-// setup + s x per_sample; each segment then gets the most samples predicted to let the rest of
-// the pass end within kFill of the time left, with the per-sample cost that the segments done
-// measured. So the first segment is planned by the pilot and the later ones correct it. Time
+// setup + s x per_sample; each segment then gets the samples predicted to let the rest of the
+// pass end within kFill of the time left, rounded to the nearest whole sample, with the
+// per-sample cost that the segments done measured. So the first segment is planned by the pilot
+// and the later ones correct it. Time
 // left after pass 0 goes to a further pass fitted the same way, while at least one sample fits.
 // Claiming stops at B; blocks that pass 0 did not reach then get one sample each (the floor of
 // any budget: every pair is estimated), so a render ends within one unit of B plus, when the
@@ -89,6 +90,12 @@ inline constexpr double kFill = 0.95;
 // The most samples (>= 0) for which `units` more units are predicted to end within kFill x
 // seconds_left.
 long long fit_units(const UnitCost& cost, std::size_t units, double seconds_left);
+// The whole number of samples nearest to the fit for `units` more units within kFill x
+// seconds_left (>= 0). Each segment rounds its fit to the nearest: a segment that took half a
+// sample less leaves that time to the next fit, so a pass's segments stay within a sample of one
+// another (the most that fits, fit_units, left every segment up to a sample short and the last
+// ones made up for all of them: 4 samples growing to 7 on a 2 s bunny budget).
+long long nearest_units(const UnitCost& cost, std::size_t units, double seconds_left);
 // A unit's cost from the pilot's timings of a whole pass of `blocks` blocks: t1 at 1 sample,
 // ts at s > 1 samples.
 UnitCost pilot_cost(double t1, double ts, long long s, std::size_t blocks);
