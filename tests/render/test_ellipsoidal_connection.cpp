@@ -2,8 +2,10 @@
 // own density (chi-square over cells of the triangles), and that density against the area
 // (the expected inv_pdf of a bin is the area of the scene whose path length lies in it, the
 // expected g * inv_pdf the integral of g), for a sphere (f1 = f2), a spheroid, and a needle
-// (a triangle just above the focal segment). The area is computed independently by a fine
-// midpoint grid in barycentric coordinates.
+// (a triangle just above the focal segment), and bins that start at a minimum inside a triangle
+// or on an edge. These triangles are large against their distance, so every fine-modelled one
+// takes tau from the measured-rate model (ellipsoidal_connection_rates.cpp). The area is computed
+// independently by a fine midpoint grid in barycentric coordinates.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -154,7 +156,16 @@ INSTANTIATE_TEST_SUITE_P(
     Foci, Connection,
     ::testing::Values(Case{"sphere", Vec3(0, 0, 0), Vec3(0, 0, 0), 0.62, 0.72},
                       Case{"spheroid", Vec3(-0.3, 0.1, 0), Vec3(0.2, -0.1, 0), 0.85, 0.95},
-                      Case{"needle", Vec3(-0.6, 0.0, 0), Vec3(0.6, 0.0, 0), 1.2, 1.23}),
+                      Case{"needle", Vec3(-0.6, 0.0, 0), Vec3(0.6, 0.0, 0), 1.2, 1.23},
+                      // Bins that start below a minimum inside a triangle (the focus 0.3 below
+                      // the first triangle's centroid: L >= 0.59994 there) and on an edge (both
+                      // triangles of the quad, L >= 0.79826 and 0.82551; the spheroid's 0.83645
+                      // and 0.85649): the measured-rate model's square-root start.
+                      Case{"sphere_interior_minimum", Vec3(0.1542, 0.1226, -0.0963),
+                           Vec3(0.1542, 0.1226, -0.0963), 0.595, 0.65},
+                      Case{"sphere_edge_minimum", Vec3(0, 0, -0.3), Vec3(0, 0, -0.3), 0.79, 0.85},
+                      Case{"spheroid_edge_minimum", Vec3(-0.1, 0, -0.3), Vec3(0.1, 0.05, -0.3),
+                           0.83, 0.89}),
     [](const auto& test) { return test.param.name; });
 
 }  // namespace

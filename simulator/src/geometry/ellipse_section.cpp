@@ -209,6 +209,8 @@ double EllipseSection::measure_integral(double phi0, double phi1) const {
 
 double EllipseSection::area_rate() const {
   if (arcs.is_full()) return std::max(0.0, 0.5 * std::numbers::pi * (2.0 * g - c));
+  // A sphere's measure is constant (c = bc = 0): the integral is g/2 per radian, no sines.
+  if (c == 0.0 && bc == 0.0) return std::max(0.0, 0.5 * g * arcs.total_angle());
   double s = 0.0;
   for (int i = 0; i < arcs.count; ++i) {
     s += measure_integral(arcs.arcs[i].start, arcs.arcs[i].start + arcs.arcs[i].length);

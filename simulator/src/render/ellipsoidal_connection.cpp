@@ -35,6 +35,13 @@ constexpr double kTentMinGap = 0.1;
 // Uniform share of the tau density: 4 x the relative deficit of the tent (tuned on the bunny;
 // any value in (0, 1] keeps the estimate unbiased), between 2 % and 1.
 constexpr double kBetaGain = 4.0, kBetaMin = 0.02;
+// Above this uniform share, or without a tent (the minimum inside the triangle or on an edge,
+// well below its lowest vertex), the tent fits so badly that tau comes from the measured-rate
+// model (ellipsoidal_connection_rates.cpp): on the bunny these are the triangles facing the
+// wall, whose area crowds near the start of their range, and their samples at 2-5x their bin's
+// value made most of a 1-sample render's error. At equal time 0.07-0.15 are about as good;
+// 0.04 and 0 (every triangle) spend more on the model's nodes than they save (docs/bench.md).
+constexpr double kRateBeta = 0.1;
 
 double distance_to(const Vec3& f, const Triangle& t) {
   return (closest_point_on_triangle(f, t) - f).norm();
@@ -115,6 +122,7 @@ void EllipsoidalConnection::begin_window(const Vec3& f1, const Vec3& f2, double 
   m_k0 = k0;
   m_k1 = k1;
   m_setups.clear();
+  m_rates.clear();
   m_ids.clear();
   m_ranges.clear();
   m_tri.clear();
@@ -157,8 +165,11 @@ void EllipsoidalConnection::set_triangle_importance(std::size_t i, double import
   ts.importance = importance;
   ts.inv_visible_share = visible_share > 0.0 ? 1.0 / visible_share : 1.0;
   ts.use_tent = false;
+  ts.rate_model = false;
   ts.beta = 1.0;
-  if (fine_model && importance > 0.0 && ts.k_first <= ts.k_last) model_tau(i);
+  if (!(fine_model && importance > 0.0 && ts.k_first <= ts.k_last)) return;
+  model_tau(i);
+  ts.rate_model = !ts.use_tent || ts.beta > kRateBeta;
 }
 
 // The tent's smallness test: the triangle's diameter below kTentSmall x its distance to the
@@ -264,7 +275,7 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
         share = (t_hi - t_lo) + kOverlapFloor * share + gap_share(lo, hi, ts.tent.g0, inv_span);
       }
       const double w = len > 0.0 ? ts.importance * share : 0.0;
-      m_cands[m_fill[std::size_t(k - k0)]++] = {i, w, 0.0};
+      m_cands[m_fill[std::size_t(k - k0)]++] = {i, -1, w, 0.0};
       bin_weight[k - k0] += w;
       bin_weight_all[k - k0] += w * ts.inv_visible_share;
     }
@@ -357,7 +368,9 @@ EllipsoidalConnection::Overlap EllipsoidalConnection::overlap(std::size_t i, int
 double EllipsoidalConnection::pdf_tau(const TriangleState& ts, const Overlap& o, double tau) const {
   // Uniform share of the tau density in this bin (overlap()).
   const double beta = o.beta;
-  return beta / o.len + (beta < 1.0 ? (1.0 - beta) * ts.tent.pdf(tau) / o.tent_mass : 0.0);
+  if (!(beta < 1.0)) return beta / o.len;
+  if (o.rate >= 0) return beta / o.len + (1.0 - beta) * rate_density(o, tau) / o.rate_mass;
+  return beta / o.len + (1.0 - beta) * ts.tent.pdf(tau) / o.tent_mass;
 }
 
 bool EllipsoidalConnection::sample(int k, double u, double u_arc, ConnectionSample* out) {
@@ -382,13 +395,18 @@ bool EllipsoidalConnection::sample_triangle(std::uint32_t c0, std::uint32_t c1, 
   if (!(c.p > 0.0))
     return false;  // a list whose weights are all 0 (a cluster's bin it only touches)
   const TriangleState& ts = m_tri[c.index];
-  const Overlap o = overlap(c.index, k);
+  Overlap o = overlap(c.index, k);
+  apply_rate_model(j, &o);
   const double c_lo = j > c0 ? m_cands[j - 1].cdf : 0.0;
   const double v = std::clamp((u - c_lo) / c.p, 0.0, 1.0);
   const double beta = o.beta;
-  // tau from the mixture beta * uniform + (1 - beta) * tent, restricted to the overlap.
+  // tau from the density pdf_tau: the measured rates (their uniform share built in, beta = 0),
+  // or the mixture beta * uniform + (1 - beta) * tent, restricted to the overlap. (Inverting the
+  // tent's mixture as one density, as the rates are, changed nothing measurable on the bunny.)
   double tau;
-  if (v < beta) {
+  if (o.rate >= 0) {
+    tau = std::clamp(sample_rate_model(o, v), o.lo, o.lo + o.len);
+  } else if (v < beta) {
     tau = o.lo + (v / beta) * o.len;
   } else {
     const double w = (v - beta) / (1.0 - beta);
@@ -414,7 +432,8 @@ double EllipsoidalConnection::pdf(int k, std::uint32_t id, const Vec3& x) {
     const Candidate& c = m_cands[j];
     if (m_ids[c.index] != id || !(c.p > 0.0)) continue;
     const double tau = m_foci.path_length(x);
-    const Overlap o = overlap(c.index, k);
+    Overlap o = overlap(c.index, k);
+    apply_rate_model(j, &o);
     if (tau < o.lo || tau > o.lo + o.len) return 0.0;
     EllipseSection sec;
     if (!compute_section(setup_of(c.index), tau, &sec)) return 0.0;

@@ -157,7 +157,7 @@ void EllipsoidalConnection::build_cluster_choices() {
       const double share = kClusterUniformShare * len * inv_span +
                            (1.0 - kClusterUniformShare) * (cdf(hi) - cdf(lo));
       const double w = len > 0.0 ? m_cluster_importance[i] * share : 0.0;
-      m_cands[m_fill[std::size_t(k - m_k0)]++] = {std::uint32_t(i), w, 0.0};
+      m_cands[m_fill[std::size_t(k - m_k0)]++] = {std::uint32_t(i), -1, w, 0.0};
       m_bin_weight[std::size_t(k - m_k0)] += w;
       m_bin_weight_all[std::size_t(k - m_k0)] += w * m_cluster_inv_share[i];
     }

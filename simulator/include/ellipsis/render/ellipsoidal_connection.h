@@ -15,7 +15,9 @@
 //      wherever the triangle has area in the bin and importance > 0;
 //   3. sample: one number picks (j, tau) jointly: j by inverse CDF, then tau in the part of
 //      the bin inside j's range from the tent density mixed with a uniform one (the uniform
-//      share grows with how far the tent is from exact); a second number picks the point
+//      share grows with how far the tent is from exact), or, where the tent fits badly, from
+//      the area rate measured at a few taus of the overlap when j is first picked
+//      (ellipsoidal_connection_rates.cpp); a second number picks the point
 //      uniformly in angle on the section's arcs (geometry/arc_sampling.h), weighted by the
 //      measure M = dA / (dtau dphi);
 //   inv_pdf = M / (pdf_angle p_j pdf_tau): the area per sample.
@@ -148,6 +150,7 @@ class EllipsoidalConnection {
   // ~10^4 per scan point on the bunny): what only the chosen one needs is recomputed on pick.
   struct Candidate {
     std::uint32_t index;  // into m_ids
+    std::int32_t rates;   // its measured-rate nodes in m_rates, once picked (-1: none yet)
     double p;             // pick weight, then its probability in the bin
     double cdf;           // cumulative probability up to and including it
   };
@@ -156,7 +159,17 @@ class EllipsoidalConnection {
     double lo = 0, len = 0;             // [lo, lo + len]
     double tent_lo = 0, tent_mass = 0;  // tent CDF at lo, and its mass over the overlap
     double beta = 1;                    // uniform share of the tau density in this bin
+    // The measured-rate model (ellipsoidal_connection_rates.cpp), for triangles the tent fits
+    // badly: dA/dtau at kRateNodes evenly spaced taus of the overlap, piecewise linear between
+    // them, the first piece rising as a square root where the section is born inside the bin.
+    std::int32_t rate = -1;  // the nodes in m_rates (-1: the tent's or the uniform density)
+    bool sqrt_start = false;
+    double rate_floor = 0;  // added to every node: the uniform share
+    double rate_mass = 0;   // the model's integral over the overlap
   };
+  // Pieces of the measured-rate model per bin: 2 pieces made a bunny render's error larger than
+  // the tent's, 4 gained less than 8, 16 no more than 8.
+  static constexpr int kRatePieces = 8, kRateNodes = kRatePieces + 1;
   struct TriangleState {
     Tent tent;
     double importance = 0;
@@ -164,6 +177,7 @@ class EllipsoidalConnection {
     double beta = 1;               // uniform share of its tau density
     int k_first = 0, k_last = -1;  // the bins its exact range spans
     bool use_tent = false;
+    bool rate_model = false;  // tau from the measured-rate model instead of the tent
     std::int32_t setup = -1;  // its SectionSetup in m_setups, once a sample needed it
   };
 
@@ -195,6 +209,11 @@ class EllipsoidalConnection {
   Overlap overlap(std::size_t i, int k) const;
   const SectionSetup& setup_of(std::size_t i);
   double pdf_tau(const TriangleState& ts, const Overlap& o, double tau) const;
+  // The measured-rate parts (ellipsoidal_connection_rates.cpp): candidate j's nodes (measured
+  // the first time it is picked) into o, when its triangle has the model.
+  void apply_rate_model(std::uint32_t j, Overlap* o);
+  double rate_density(const Overlap& o, double tau) const;
+  double sample_rate_model(const Overlap& o, double w) const;
   std::uint32_t bin_begin(int k) const { return m_bin_cands[std::size_t(k - m_k0)]; }
   std::uint32_t bin_end(int k) const { return m_bin_cands[std::size_t(k - m_k0) + 1]; }
 
@@ -210,6 +229,7 @@ class EllipsoidalConnection {
   std::vector<std::uint32_t> m_bin_cands, m_fill;
   std::vector<double> m_bin_weight, m_bin_weight_all;  // with and without the visible shares
   std::vector<SectionSetup> m_setups;
+  std::vector<double> m_rates;  // the measured-rate nodes of the candidates picked so far
   // Two-level state (query_clusters): the candidate clusters, their range and state, the
   // callback, and the opened clusters' per-bin offsets into m_cands (after the cluster choices).
   bool m_clustered = false, m_same_side_only = false;

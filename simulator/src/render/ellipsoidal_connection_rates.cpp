@@ -1,0 +1,141 @@
+// The measured-rate model of a triangle's area over tau (ellipsoidal_connection.h; docs/rendering.md,
+// "How an ellipsoidal sample is drawn"), for the triangles the tent fits badly: those whose
+// minimum lies well inside them or on an edge, and those whose tent has a large measured error
+// (the triangles facing the foci, where the path length is far from linear over the triangle).
+// For a (triangle, bin) candidate, the first time a sample picks it, dA/dtau
+// (EllipseSection::area_rate) times the integrand's fall with tau (falloff) is measured at
+// kRateNodes evenly spaced taus of the bin's overlap with the triangle's range, and tau's density
+// is piecewise linear between them. Where
+// the overlap starts at a minimum on an edge or inside the triangle, the section is born there as
+// a short chord (or a whole small ellipse), so the rate rises as the square root of tau - min (or
+// jumps): the first piece rises as sqrt(x) instead of x. Without that the first piece
+// underestimated the rate near the start by up to 6x, the samples there carrying 2-5x their
+// bin's value. The model only shapes probabilities: the estimate divides by the density it
+// sampled from, mixed with a uniform share (ellipsoidal_connection.cpp), so it stays unbiased.
+#include <algorithm>
+#include <cmath>
+
+#include "ellipsis/render/ellipsoidal_connection.h"
+
+namespace ellipsis {
+
+namespace {
+
+// The nodes at the range's ends are moved this share of the overlap inside it: at the exact
+// minimum or maximum the section has no measure (compute_section reports none at a tangency),
+// while just inside, a minimum on an edge or inside the triangle already has its rate.
+constexpr double kEndInset = 1e-6;
+// Bisection steps for the square-root piece's inverse (2^-40 of the piece: below rounding).
+constexpr int kInverseSteps = 40;
+// The uniform share of the tau density under the model: it keeps the density positive where a
+// node measured no section (a tangency) and bounds a sample's weight where the interpolation
+// falls below the true rate.
+constexpr double kRateUniform = 0.05;
+// Relative difference of the exact minimum and the lowest vertex value below which the minimum
+// is that vertex (the two are computed differently: rounding).
+constexpr double kVertexTolerance = 1e-12;
+
+// The integrand's fall with tau, as a factor relative to tau_ref: the two segments to the foci
+// give 1 / (r1 r2)^2, and r1 r2 <= (tau / 2)^2, so (tau_ref / tau)^4. Shaping tau by the area
+// alone would sample the far end of a bin as often as its area says, though it carries less:
+// on a plane facing a confocal spot across 10 cm bins (area rate ~ tau, integrand ~ tau^-8)
+// that doubled the error of the uniform density.
+double falloff(double tau_ref, double tau) {
+  const double q = tau_ref / tau;
+  return (q * q) * (q * q);
+}
+
+// Integral over [0, y^2 h] of r0 + (r1 - r0) sqrt(x / h): h (r0 y^2 + 2/3 (r1 - r0) y^3).
+double sqrt_piece_mass(double r0, double r1, double h, double y) {
+  return h * y * y * (r0 + (2.0 / 3.0) * (r1 - r0) * y);
+}
+
+}  // namespace
+
+// Candidate j's nodes (triangle i = its index, bin k): measured the first time it is picked, so
+// the cost grows with the samples, not with the candidates. The pick weights stay the tent's
+// (build_bins): the model shapes only the tau density inside the overlap.
+void EllipsoidalConnection::apply_rate_model(std::uint32_t j, Overlap* o) {
+  Candidate& c = m_cands[j];
+  const TriangleState& ts = m_tri[c.index];
+  if (!ts.rate_model || !(o->len > 0.0)) return;
+  const PathLengthRange& r = m_ranges[c.index];
+  const double lo = o->lo, len = o->len, hi = lo + len;
+  if (c.rates < 0) {
+    c.rates = std::int32_t(m_rates.size());
+    const SectionSetup& st = setup_of(c.index);
+    for (int n = 0; n < kRateNodes; ++n) {
+      double t = lo + len * double(n) / kRatePieces;
+      if (n == 0 && lo <= r.min) t = lo + kEndInset * len;
+      if (n == kRatePieces && hi >= r.max) t = hi - kEndInset * len;
+      EllipseSection sec;
+      const double rate = compute_section(st, t, &sec) ? sec.area_rate() : 0.0;
+      m_rates.push_back(rate * falloff(hi, t));
+    }
+  }
+  o->rate = c.rates;
+  // The section is born inside the bin (the minimum on an edge or inside the triangle, below
+  // its lowest vertex value) rather than at a vertex, where it grows linearly.
+  o->sqrt_start = lo <= r.min && r.min < ts.tent.g0 - kVertexTolerance * ts.tent.g2;
+  const double* q = &m_rates[std::size_t(c.rates)];
+  const double h = len / kRatePieces;
+  double mass = o->sqrt_start ? sqrt_piece_mass(q[0], q[1], h, 1.0) : 0.5 * h * (q[0] + q[1]);
+  for (int n = 1; n < kRatePieces; ++n) mass += 0.5 * h * (q[n] + q[n + 1]);
+  // The uniform share as a constant added to every node: the density stays one piecewise
+  // function, so one number maps to tau monotonically and the stratification of the bin's
+  // samples carries over to tau (a separate uniform branch, as the tent has, split the
+  // stratified numbers in two streams over the whole overlap: 10x the error of the uniform
+  // density alone on a plane facing the spot).
+  o->rate_floor = mass > 0.0 ? kRateUniform / (1.0 - kRateUniform) * mass / len : 0.0;
+  o->rate_mass = mass + o->rate_floor * len;
+  o->beta = 0.0;
+  if (!(mass > 0.0)) {  // the nodes measured nothing (tangencies): the uniform density
+    o->rate = -1;
+    o->beta = 1.0;
+  }
+}
+
+double EllipsoidalConnection::rate_density(const Overlap& o, double tau) const {
+  const double* q = &m_rates[std::size_t(o.rate)];
+  const double h = o.len / kRatePieces;
+  const double x = std::clamp((tau - o.lo) / h, 0.0, double(kRatePieces));
+  const int j = std::min(int(x), kRatePieces - 1);
+  const double f = x - j;
+  const double shape = j == 0 && o.sqrt_start ? std::sqrt(f) : f;
+  return std::max(0.0, q[j] + (q[j + 1] - q[j]) * shape) + o.rate_floor;
+}
+
+// The tau of the model's CDF at w in [0, 1].
+double EllipsoidalConnection::sample_rate_model(const Overlap& o, double w) const {
+  const double* q = &m_rates[std::size_t(o.rate)];
+  const double h = o.len / kRatePieces;
+  double t = w * o.rate_mass;
+  for (int j = 0; j < kRatePieces; ++j) {
+    const double r0 = q[j] + o.rate_floor, r1 = q[j + 1] + o.rate_floor;
+    const bool sqrt_piece = j == 0 && o.sqrt_start;
+    const double mass = sqrt_piece ? sqrt_piece_mass(r0, r1, h, 1.0) : 0.5 * h * (r0 + r1);
+    if (t >= mass && j + 1 < kRatePieces) {
+      t -= mass;
+      continue;
+    }
+    const double base = o.lo + j * h;
+    if (sqrt_piece) {
+      // Bisection on y = sqrt(x / h): the piece's mass is monotone in y (its density >= 0).
+      double ylo = 0.0, yhi = 1.0;
+      for (int it = 0; it < kInverseSteps; ++it) {
+        const double y = 0.5 * (ylo + yhi);
+        (sqrt_piece_mass(r0, r1, h, y) < t ? ylo : yhi) = y;
+      }
+      const double y = 0.5 * (ylo + yhi);
+      return base + y * y * h;
+    }
+    // r0 x + (r1 - r0) x^2 / (2 h) = t, in the cancellation-free form of the root.
+    const double a = 0.5 * (r1 - r0) / h;
+    const double root = std::sqrt(std::max(0.0, r0 * r0 + 4.0 * a * t));
+    const double den = r0 + root;
+    return base + (den > 0.0 ? std::min(2.0 * t / den, h) : 0.0);
+  }
+  return o.lo + o.len;
+}
+
+}  // namespace ellipsis
