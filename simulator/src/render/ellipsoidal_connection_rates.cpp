@@ -1,17 +1,16 @@
-// The measured-rate model of a triangle's area over tau (ellipsoidal_connection.h; docs/rendering.md,
-// "How an ellipsoidal sample is drawn"), for the triangles the tent fits badly: those whose
-// minimum lies well inside them or on an edge, and those whose tent has a large measured error
-// (the triangles facing the foci, where the path length is far from linear over the triangle).
-// For a (triangle, bin) candidate, the first time a sample picks it, dA/dtau
+// The measured-rate model of a triangle's area over tau (ellipsoidal_connection.h;
+// docs/rendering.md, "How an ellipsoidal sample is drawn"), for the triangles the tent fits
+// badly: those whose minimum lies well inside them or on an edge, and those whose tent has a
+// large measured error (the triangles facing the foci, over which the path length is far from
+// linear). The first time a sample picks such a (triangle, bin) candidate, dA/dtau
 // (EllipseSection::area_rate) times the integrand's fall with tau (falloff) is measured at
 // kRateNodes evenly spaced taus of the bin's overlap with the triangle's range, and tau's density
-// is piecewise linear between them. Where
-// the overlap starts at a minimum on an edge or inside the triangle, the section is born there as
-// a short chord (or a whole small ellipse), so the rate rises as the square root of tau - min (or
-// jumps): the first piece rises as sqrt(x) instead of x. Without that the first piece
-// underestimated the rate near the start by up to 6x, the samples there carrying 2-5x their
-// bin's value. The model only shapes probabilities: the estimate divides by the density it
-// sampled from, mixed with a uniform share (ellipsoidal_connection.cpp), so it stays unbiased.
+// is piecewise linear between them plus a uniform share. Where the overlap starts at a minimum on
+// an edge or inside the triangle, the section is born there as a short chord (or a whole small
+// ellipse), so the rate rises as the square root of tau - min (or jumps): the first piece rises
+// as sqrt(x) instead of x. Without that the first piece underestimated the rate near the start by
+// up to 6x, the samples there carrying 2-5x their bin's value. The model only shapes
+// probabilities: the estimate divides by the density it sampled from, so it stays unbiased.
 #include <algorithm>
 #include <cmath>
 
