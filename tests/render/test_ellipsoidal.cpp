@@ -195,9 +195,11 @@ SeedPairError seed_pair_error(const RenderConfig& base) {
 
 TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   // Seed-pair errors of the whole capture, with and without each strategy, at equal samples,
-  // 16 x 16 scan, 5 mm bins. Measured (rel L2, tail): plain 6.9 %, guide 6.0 %, proportional
-  // 4.4 %; guide + proportional 2.4 %, 72 %; guide + deviation (the default) 2.6 %, 46 %
-  // (docs/bench.md has the full-size numbers).
+  // 16 x 16 scan, 5 mm bins. Measured (rel L2, tail; sampler revision 8): plain 4.9 %, guide
+  // 3.3 %, proportional 4.0 %; guide + proportional 1.93 %, 72 %; guide + deviation (the
+  // default) 1.97 %, 45 % (docs/bench.md has the full-size numbers). The measured-rate model
+  // took the plain render's worst samples away (6.1 % before it), so proportional alone gains
+  // less over it than it did (4.1 % against 6.1 %).
   auto config = [](const std::string& keys) {
     return parse(low_res_bunny(16, "method: ellipsoidal, samples: 8" + keys, 320),
                  ELLIPSIS_SOURCE_DIR);
@@ -213,7 +215,7 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
       plain.rel_l2, plain.p999, guide.rel_l2, guide.p999, prop.rel_l2, prop.p999, both_prop.rel_l2,
       both_prop.p999, both.rel_l2, both.p999);
   EXPECT_LT(guide.rel_l2, 0.92 * plain.rel_l2);
-  EXPECT_LT(prop.rel_l2, 0.8 * plain.rel_l2);
+  EXPECT_LT(prop.rel_l2, 0.9 * plain.rel_l2);
   EXPECT_LT(both_prop.rel_l2, 0.9 * prop.rel_l2);
   EXPECT_LT(both.rel_l2, 0.6 * plain.rel_l2);
   // The deviation allocation moves samples into the partly occluded bins: a lighter tail at

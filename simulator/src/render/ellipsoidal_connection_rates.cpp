@@ -57,9 +57,16 @@ double sqrt_piece_mass(double r0, double r1, double h, double y) {
 void EllipsoidalConnection::apply_rate_model(std::uint32_t j, Overlap* o) {
   Candidate& c = m_cands[j];
   const TriangleState& ts = m_tri[c.index];
-  if (!ts.rate_model || !(o->len > 0.0)) return;
+  if (!(o->len > 0.0)) return;
   const PathLengthRange& r = m_ranges[c.index];
   const double lo = o->lo, len = o->len, hi = lo + len;
+  // The section is born inside the bin (the minimum on an edge or inside the triangle, below
+  // its lowest vertex value) rather than at a vertex, where it grows linearly.
+  const bool born_inside = lo <= r.min && r.min < ts.tent.g0 - kVertexTolerance * ts.tent.g2;
+  // A tent triangle's first bin when its section is born below the tent's lowest vertex value:
+  // the tent has nothing there and the area rises as a square root (one such sample of a
+  // bunny triangle carried 44x its bin's value: the worst bin of a 64-sample render, 2.5x).
+  if (!ts.rate_model && !(ts.use_tent && born_inside)) return;
   if (c.rates < 0) {
     c.rates = std::int32_t(m_rates.size());
     const SectionSetup& st = setup_of(c.index);
@@ -73,9 +80,7 @@ void EllipsoidalConnection::apply_rate_model(std::uint32_t j, Overlap* o) {
     }
   }
   o->rate = c.rates;
-  // The section is born inside the bin (the minimum on an edge or inside the triangle, below
-  // its lowest vertex value) rather than at a vertex, where it grows linearly.
-  o->sqrt_start = lo <= r.min && r.min < ts.tent.g0 - kVertexTolerance * ts.tent.g2;
+  o->sqrt_start = born_inside;
   const double* q = &m_rates[std::size_t(c.rates)];
   const double h = len / kRatePieces;
   double mass = o->sqrt_start ? sqrt_piece_mass(q[0], q[1], h, 1.0) : 0.5 * h * (q[0] + q[1]);
