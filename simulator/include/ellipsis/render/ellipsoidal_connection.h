@@ -159,9 +159,10 @@ class EllipsoidalConnection {
     double lo = 0, len = 0;             // [lo, lo + len]
     double tent_lo = 0, tent_mass = 0;  // tent CDF at lo, and its mass over the overlap
     double beta = 1;                    // uniform share of the tau density in this bin
-    // The measured-rate model (ellipsoidal_connection_rates.cpp), for triangles the tent fits
-    // badly: dA/dtau at kRateNodes evenly spaced taus of the overlap, piecewise linear between
-    // them, the first piece rising as a square root where the section is born inside the bin.
+    // The measured-rate model (ellipsoidal_connection_rates.cpp), where the tent fits badly:
+    // dA/dtau times the integrand's fall with tau at kRateNodes evenly spaced taus of the
+    // overlap, piecewise linear between them, the first piece rising as a square root where the
+    // section is born inside the bin.
     std::int32_t rate = -1;  // the nodes in m_rates (-1: the tent's or the uniform density)
     bool sqrt_start = false;
     double rate_floor = 0;  // added to every node: the uniform share
@@ -177,7 +178,9 @@ class EllipsoidalConnection {
     double beta = 1;               // uniform share of its tau density
     int k_first = 0, k_last = -1;  // the bins its exact range spans
     bool use_tent = false;
-    bool rate_model = false;  // tau from the measured-rate model instead of the tent
+    // tau from the measured-rate model instead of the tent in every bin (a tent triangle takes
+    // it in its first bin only, where its section is born below the tent's lowest vertex)
+    bool rate_model = false;
     std::int32_t setup = -1;  // its SectionSetup in m_setups, once a sample needed it
   };
 

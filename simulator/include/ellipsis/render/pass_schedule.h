@@ -18,8 +18,8 @@
 // setup + s x per_sample; each segment then gets the samples predicted to let the rest of the
 // pass end within kFill of the time left, rounded to the nearest whole sample, with the
 // per-sample cost that the segments done measured. So the first segment is planned by the pilot
-// and the later ones correct it. Time
-// left after pass 0 goes to a further pass fitted the same way, while at least one sample fits.
+// and the later ones correct it. Time left after pass 0 goes to a further pass fitted the same
+// way, while at least one sample fits.
 // Claiming stops at B; blocks that pass 0 did not reach then get one sample each (the floor of
 // any budget: every pair is estimated), so a render ends within one unit of B plus, when the
 // plan was far off, that floor for the blocks left. render.samples does not limit a budget.
