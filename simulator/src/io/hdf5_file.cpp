@@ -478,8 +478,11 @@ std::vector<float> Reader::floats_hyperslab(const std::string& key,
 }
 
 double Reader::scalar(const std::string& key) const {
-  Shape s;
-  const std::vector<double> v = doubles(key, &s);
+  // The shape first: a file may declare a dataset of any size where one value belongs, and
+  // reading it whole to find out allocated what it declared (fuzzing: 2 GB for a 99-byte input).
+  const Shape s = shape(key);
+  if (s.count() != 1) fail(key, fmt::format("expected a single value, found shape {}", s.str()));
+  const std::vector<double> v = doubles(key);
   if (v.size() != 1) fail(key, fmt::format("expected a single value, found shape {}", s.str()));
   return v[0];
 }

@@ -128,20 +128,23 @@ Capture read_tal_capture(const std::filesystem::path& path) {
     if (f != tal::kGridFormatXY3 && !(allow_n3 && f == tal::kGridFormatN3))
       r.fail(key, fmt::format("value {} is not supported (expected 2 = X_Y_3)", f));
   };
+  // Every array's shape is checked before it is read: a small file may declare any size
+  // (reading first allocated what it declared: found by fuzzing, docs/reliability.md).
   auto read_grid = [&](const std::string& key, int gx, int gy) {
-    h5::Shape s;
-    std::vector<double> v = r.doubles(key, &s);
+    const h5::Shape s = r.shape(key);
     const auto e = grid_extent(s);
     if (!e || e->first != gx || e->second != gy)
       r.fail(key, fmt::format("expected shape ({}, {}, 3) to match H {}, found {}", gx, gy,
                               hs.str(), s.str()));
+    std::vector<double> v = r.doubles(key);
     if (!all_finite(v)) r.fail(key, "holds non-finite values");
     return v;
   };
   auto read_point = [&](const std::string& key) -> Vec3 {
     if (!r.has(key) || r.shape(key).null) return Vec3::Zero();
-    h5::Shape s;
-    const std::vector<double> v = r.doubles(key, &s);
+    const h5::Shape s = r.shape(key);
+    if (s.count() != 3) r.fail(key, fmt::format("expected 3 values, found shape {}", s.str()));
+    const std::vector<double> v = r.doubles(key);
     if (v.size() != 3) r.fail(key, fmt::format("expected 3 values, found shape {}", s.str()));
     if (!all_finite(v)) r.fail(key, "holds non-finite values");
     return Vec3(v[0], v[1], v[2]);
@@ -170,8 +173,8 @@ Capture read_tal_capture(const std::filesystem::path& path) {
                                            "= {}",
                                            lnx, lny, hs.str()));
   } else if (has_laser_grid) {
-    const std::vector<double> laser_grid = r.doubles("laser_grid_xyz");
-    const bool same = lnx == nx && lny == ny && all_close(laser_grid, sensor_grid);
+    const bool same =
+        lnx == nx && lny == ny && all_close(r.doubles("laser_grid_xyz"), sensor_grid);
     if (!same && std::size_t(lnx) * lny == 1) {
       mode = CaptureMode::Single;
     } else if (!same) {

@@ -41,14 +41,15 @@ namespace {
 // Grid positions or normals in either orientation -> our point order (ix * ny + iy).
 std::vector<Vec3> read_zaragoza_grid(const h5::Reader& r, const std::string& key, int nx, int ny,
                                      bool matlab_order) {
-  h5::Shape s;
-  const std::vector<double> v = r.doubles(key, &s);
+  // The shape before the data: a small file may declare any size.
+  const h5::Shape s = r.shape(key);
   const std::vector<hsize_t> want = matlab_order
                                         ? std::vector<hsize_t>{3, hsize_t(ny), hsize_t(nx)}
                                         : std::vector<hsize_t>{hsize_t(nx), hsize_t(ny), 3};
   if (s.dims != want)
     r.fail(key, fmt::format("expected shape {} like cameraGridPositions, found {}",
                             h5::Shape{want}.str(), s.str()));
+  const std::vector<double> v = r.doubles(key);
   std::vector<Vec3> out(std::size_t(nx) * ny);
   for (int ix = 0; ix < nx; ++ix)
     for (int iy = 0; iy < ny; ++iy) {
@@ -63,8 +64,9 @@ std::vector<Vec3> read_zaragoza_grid(const h5::Reader& r, const std::string& key
 }
 
 Vec3 read_zaragoza_point(const h5::Reader& r, const std::string& key) {
-  h5::Shape s;
-  const std::vector<double> v = r.doubles(key, &s);
+  const h5::Shape s = r.shape(key);
+  if (s.count() != 3) r.fail(key, fmt::format("expected 3 values, found shape {}", s.str()));
+  const std::vector<double> v = r.doubles(key);
   if (v.size() != 3) r.fail(key, fmt::format("expected 3 values, found shape {}", s.str()));
   const Vec3 p(v[0], v[1], v[2]);
   if (!p.allFinite()) r.fail(key, "holds non-finite values");
