@@ -128,18 +128,27 @@ long long PassRecord::min_samples() const {
   return s.empty() ? 0 : *std::min_element(s.begin(), s.end());
 }
 
+namespace {
+
+// The samples (real, <= 0 when not even the setup fits) for which `units` more units end within
+// kFill x seconds_left: fit_units takes the whole part, nearest_units the nearest whole number.
+double fitted_samples(const UnitCost& cost, std::size_t units, double seconds_left) {
+  if (units == 0 || !(cost.per_sample > 0.0)) return 0.0;
+  return (kFill * seconds_left / double(units) - cost.setup) / cost.per_sample;
+}
+
+long long whole_samples(double samples) {
+  return samples > 0.0 ? (long long)std::min(samples, double(kSampleCeiling)) : 0;
+}
+
+}  // namespace
+
 long long fit_units(const UnitCost& cost, std::size_t units, double seconds_left) {
-  if (units == 0) return 0;
-  const double room = kFill * seconds_left / double(units) - cost.setup;
-  if (!(room > 0.0) || !(cost.per_sample > 0.0)) return 0;
-  return (long long)std::min(std::floor(room / cost.per_sample), double(kSampleCeiling));
+  return whole_samples(std::floor(fitted_samples(cost, units, seconds_left)));
 }
 
 long long nearest_units(const UnitCost& cost, std::size_t units, double seconds_left) {
-  if (units == 0 || !(cost.per_sample > 0.0)) return 0;
-  const double fit = (kFill * seconds_left / double(units) - cost.setup) / cost.per_sample;
-  if (!(fit > 0.0)) return 0;
-  return (long long)std::min(std::floor(fit + 0.5), double(kSampleCeiling));
+  return whole_samples(std::floor(fitted_samples(cost, units, seconds_left) + 0.5));
 }
 
 UnitCost pilot_cost(double t1, double ts, long long s, std::size_t blocks) {
