@@ -482,9 +482,7 @@ double Reader::scalar(const std::string& key) const {
   // reading it whole to find out allocated what it declared (fuzzing: 2 GB for a 99-byte input).
   const Shape s = shape(key);
   if (s.count() != 1) fail(key, fmt::format("expected a single value, found shape {}", s.str()));
-  const std::vector<double> v = doubles(key);
-  if (v.size() != 1) fail(key, fmt::format("expected a single value, found shape {}", s.str()));
-  return v[0];
+  return doubles(key)[0];
 }
 
 std::string Reader::string(const std::string& key) const {

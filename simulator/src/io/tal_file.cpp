@@ -145,7 +145,6 @@ Capture read_tal_capture(const std::filesystem::path& path) {
     const h5::Shape s = r.shape(key);
     if (s.count() != 3) r.fail(key, fmt::format("expected 3 values, found shape {}", s.str()));
     const std::vector<double> v = r.doubles(key);
-    if (v.size() != 3) r.fail(key, fmt::format("expected 3 values, found shape {}", s.str()));
     if (!all_finite(v)) r.fail(key, "holds non-finite values");
     return Vec3(v[0], v[1], v[2]);
   };

@@ -66,8 +66,7 @@ std::vector<Vec3> read_zaragoza_grid(const h5::Reader& r, const std::string& key
 Vec3 read_zaragoza_point(const h5::Reader& r, const std::string& key) {
   const h5::Shape s = r.shape(key);
   if (s.count() != 3) r.fail(key, fmt::format("expected 3 values, found shape {}", s.str()));
-  const std::vector<double> v = r.doubles(key);
-  if (v.size() != 3) r.fail(key, fmt::format("expected 3 values, found shape {}", s.str()));
+  const std::vector<double> v = r.doubles(key);  // 3 values: the shape said so
   const Vec3 p(v[0], v[1], v[2]);
   if (!p.allFinite()) r.fail(key, "holds non-finite values");
   return p;
