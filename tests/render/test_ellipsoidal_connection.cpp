@@ -4,8 +4,10 @@
 // expected g * inv_pdf the integral of g), for a sphere (f1 = f2), a spheroid, and a needle
 // (a triangle just above the focal segment), and bins that start at a minimum inside a triangle
 // or on an edge. These triangles are large against their distance, so every fine-modelled one
-// takes tau from the measured-rate model (ellipsoidal_connection_rates.cpp). The area is computed
-// independently by a fine midpoint grid in barycentric coordinates.
+// takes tau from the measured-rate model (ellipsoidal_connection_rates.cpp); a small far triangle
+// takes the tent, and its bin starting at an edge minimum below the tent's lowest vertex the
+// rate model again. The area is computed independently by a fine midpoint grid in barycentric
+// coordinates.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,6 +27,7 @@ struct Case {
   std::string name;
   Vec3 f1, f2;
   double tau0, tau1;  // the bin
+  bool far = false;   // the far triangle (far_vertices) instead of the three near ones
 };
 
 // Three triangles: a tilted quad (two triangles) and one more, all at z > 0.
@@ -35,6 +38,14 @@ std::vector<Vec3> vertices() {
 }
 std::vector<std::array<std::uint32_t, 3>> faces() {
   return {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}};
+}
+// One triangle 2.7 cm across about 1 m from the origin: small against its distance, so the tent
+// models it, with the path length's minimum on its first edge (at (0, 0, 1), 1e-4 below the
+// edge's ends in a sphere's L = 2|x|) within the tent's tolerance of its lowest vertex: a bin
+// starting there has its section born below the tent's lowest vertex, the tent triangle's case
+// of the measured-rate model.
+std::vector<Vec3> far_vertices() {
+  return {Vec3(-0.01, 0.0, 1.0), Vec3(0.01, 0.0, 1.0), Vec3(0.0, 0.015, 1.02)};
 }
 
 constexpr int kCells = 12;  // barycentric cells per triangle side
@@ -58,7 +69,8 @@ class Connection : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Connection, SamplerMatchesItsDensityAndTheArea) {
   const Case& cs = GetParam();
-  const PathLengthBvh bvh = PathLengthBvh::from_mesh(vertices(), faces());
+  const PathLengthBvh bvh = cs.far ? PathLengthBvh::from_mesh(far_vertices(), {{0, 1, 2}})
+                                   : PathLengthBvh::from_mesh(vertices(), faces());
   const ConnectionMesh mesh(bvh);
   EllipsoidalConnection conn(mesh);
   const double dt = cs.tau1 - cs.tau0;
@@ -154,18 +166,24 @@ TEST_P(Connection, SamplerMatchesItsDensityAndTheArea) {
 
 INSTANTIATE_TEST_SUITE_P(
     Foci, Connection,
-    ::testing::Values(Case{"sphere", Vec3(0, 0, 0), Vec3(0, 0, 0), 0.62, 0.72},
-                      Case{"spheroid", Vec3(-0.3, 0.1, 0), Vec3(0.2, -0.1, 0), 0.85, 0.95},
-                      Case{"needle", Vec3(-0.6, 0.0, 0), Vec3(0.6, 0.0, 0), 1.2, 1.23},
-                      // Bins that start below a minimum inside a triangle (the focus 0.3 below
-                      // the first triangle's centroid: L >= 0.59994 there) and on an edge (both
-                      // triangles of the quad, L >= 0.79826 and 0.82551; the spheroid's 0.83645
-                      // and 0.85649): the measured-rate model's square-root start.
-                      Case{"sphere_interior_minimum", Vec3(0.1542, 0.1226, -0.0963),
-                           Vec3(0.1542, 0.1226, -0.0963), 0.595, 0.65},
-                      Case{"sphere_edge_minimum", Vec3(0, 0, -0.3), Vec3(0, 0, -0.3), 0.79, 0.85},
-                      Case{"spheroid_edge_minimum", Vec3(-0.1, 0, -0.3), Vec3(0.1, 0.05, -0.3),
-                           0.83, 0.89}),
+    ::testing::Values(
+        Case{"sphere", Vec3(0, 0, 0), Vec3(0, 0, 0), 0.62, 0.72},
+        Case{"spheroid", Vec3(-0.3, 0.1, 0), Vec3(0.2, -0.1, 0), 0.85, 0.95},
+        Case{"needle", Vec3(-0.6, 0.0, 0), Vec3(0.6, 0.0, 0), 1.2, 1.23},
+        // Bins that start below a minimum inside a triangle (the focus 0.3 below
+        // the first triangle's centroid: L >= 0.59994 there) and on an edge (both
+        // triangles of the quad, L >= 0.79826 and 0.82551; the spheroid's 0.83645
+        // and 0.85649): the measured-rate model's square-root start.
+        Case{"sphere_interior_minimum", Vec3(0.1542, 0.1226, -0.0963),
+             Vec3(0.1542, 0.1226, -0.0963), 0.595, 0.65},
+        Case{"sphere_edge_minimum", Vec3(0, 0, -0.3), Vec3(0, 0, -0.3), 0.79, 0.85},
+        Case{"spheroid_edge_minimum", Vec3(-0.1, 0, -0.3), Vec3(0.1, 0.05, -0.3), 0.83, 0.89},
+        // The far triangle's bins from just below its minimum (sphere: L >= 2,
+        // its vertices 2.0001 and 2.0402; the spheroid's foci 10 cm apart:
+        // L >= 2.0025, its vertices 2.0026 and 2.0427).
+        Case{"sphere_tent_edge_minimum", Vec3(0, 0, 0), Vec3(0, 0, 0), 1.9995, 2.012, true},
+        Case{"spheroid_tent_edge_minimum", Vec3(-0.05, 0, 0), Vec3(0.05, 0, 0), 2.002, 2.015,
+             true}),
     [](const auto& test) { return test.param.name; });
 
 }  // namespace
