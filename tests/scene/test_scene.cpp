@@ -1,11 +1,12 @@
 // Scenes: shapes (exact areas and placement), the rotation convention, mesh loading (OBJ, PLY)
-// and its failures, zero-area triangles, Embree ray queries.
+// and its failures, a mesh's midpoint subdivision, zero-area triangles, Embree ray queries.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 
 #include "ellipsis/scene/embree_scene.h"
@@ -100,6 +101,72 @@ TEST(Mesh, ShippedBunnyLoads) {
   EXPECT_EQ(m.faces.size(), 3674u);
   const auto b = m.bounds();
   EXPECT_NEAR(b[1].y() - b[0].y(), 9.658, 1e-2);
+}
+
+// Midpoint subdivision keeps the surface: the bunny's area to rounding, every child in its
+// parent's plane with its orientation, the count 4^levels, and a closed mesh closed (every edge
+// of two faces) with V - E + F unchanged.
+TEST(Mesh, MidpointSubdivisionKeepsTheSurface) {
+  const TriangleMesh m =
+      load_mesh(std::filesystem::path(ELLIPSIS_SOURCE_DIR) / "configs/meshes/bunny.obj", {"test"});
+  const TriangleMesh s = subdivide_midpoints(m, 2);
+  ASSERT_EQ(s.faces.size(), 16 * m.faces.size());
+  EXPECT_NEAR(area(s), area(m), 1e-12 * area(m));
+  const auto tri = [](const TriangleMesh& t, std::size_t f) {
+    return Triangle{t.vertices[t.faces[f][0]], t.vertices[t.faces[f][1]],
+                    t.vertices[t.faces[f][2]]};
+  };
+  for (std::size_t f = 0; f < m.faces.size(); ++f) {
+    const Triangle parent = tri(m, f);
+    for (std::size_t c = 16 * f; c < 16 * f + 16; ++c) {
+      const Triangle child = tri(s, c);
+      EXPECT_GT(child.normal().dot(parent.normal()), 1.0 - 1e-9) << f << " " << c;
+      for (const Vec3& p : {child.p0, child.p1, child.p2})
+        EXPECT_NEAR(parent.normal().dot(p - parent.p0), 0.0, 1e-12) << f << " " << c;
+    }
+  }
+  const auto euler = [](const TriangleMesh& t) {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
+    for (const auto& f : t.faces)
+      for (int k = 0; k < 3; ++k) ++edges[std::minmax(f[k], f[(k + 1) % 3])];
+    int boundary = 0;
+    for (const auto& [e, n] : edges) boundary += n == 1;
+    return std::pair{long(t.vertices.size()) - long(edges.size()) + long(t.faces.size()), boundary};
+  };
+  EXPECT_EQ(euler(s).first, euler(m).first);
+  // The bunny has holes: their edges split in two, every interior edge stays shared.
+  EXPECT_EQ(euler(s).second, 4 * euler(m).second);
+}
+
+TEST(Scene, MeshTessellationSubdividesAndIsBounded) {
+  const auto d = temp_dir();
+  std::ofstream(d / "tri.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\n"
+                                  "f 1 2 3\n";
+  const Scene s =
+      build_scene(parse("scene: {objects: [{shape: mesh, mesh: tri.obj, scale: 0.1, tessellation: "
+                        "3, position: [0, 0, 1]}]}",
+                        d));
+  EXPECT_EQ(s.triangle_count(), 64u);
+  EXPECT_THROW(parse("scene: {objects: [{shape: mesh, mesh: tri.obj, tessellation: 6}]}", d),
+               ConfigError);
+  // 2^22 triangles at most: 4097 triangles at level 5 are refused with the count and the key.
+  std::ofstream big(d / "big.obj");
+  for (int i = 0; i < 4097; ++i) big << "v " << i << " 0 0\nv " << i << " 1 0\nv " << i << " 0 1\n";
+  for (int i = 0; i < 4097; ++i)
+    big << "f " << 3 * i + 1 << " " << 3 * i + 2 << " " << 3 * i + 3 << "\n";
+  big.close();
+  try {
+    build_scene(
+        parse("scene: {objects: [{shape: mesh, mesh: big.obj, scale: 1e-4, tessellation: 5, "
+              "position: [0, 0, 1]}]}",
+              d));
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("scene.yaml:1"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("4195328 triangles"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("lower tessellation"), std::string::npos) << msg;
+  }
 }
 
 void expect_mesh_error(const std::string& name, const std::string& content, const std::string& needle) {

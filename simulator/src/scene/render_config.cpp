@@ -57,7 +57,8 @@ ObjectConfig parse_object(const ConfigNode& n) {
   o.scale = n.get_double("scale", 1.0, 1e-9, kHuge);
   if (!(o.scale > 0)) n.child("scale").fail("scale must be > 0");
   o.albedo = n.get_double("albedo", 0.8, 0.0, 1.0);
-  // tessellation: disk rim segments or sphere subdivision level (scene/shape_table.cpp).
+  // tessellation: disk rim segments, sphere subdivision level or mesh midpoint subdivisions
+  // (scene/shape_table.cpp).
   parse_tessellation(n, o);
   n.reject_unread_keys();
   return o;

@@ -36,9 +36,23 @@ TriangleMesh sphere_triangles(const ObjectConfig& o) {
 TriangleMesh glyph_triangles(const ObjectConfig& o) {
   return make_glyph(o.text.at(0), o.size[0], o.size[1], o.size[2]);
 }
+// A mesh's `tessellation` is midpoint subdivision (triangle_mesh.h), refused above this many
+// triangles: the renderer keeps a few hundred bytes per triangle (its BVHs, Embree's, the
+// visibility guide), and the growth is 4x per level.
+constexpr std::size_t kMaxSubdividedTriangles = std::size_t(1) << 22;
+
 // Meshes are centred on the centre of their bounding box (scene.h).
 TriangleMesh mesh_triangles(const ObjectConfig& o) {
   TriangleMesh m = load_mesh(o.mesh, o.where);
+  if (o.tessellation > 0) {
+    const std::size_t count = m.faces.size() << (2 * o.tessellation);
+    if (m.faces.size() > (kMaxSubdividedTriangles >> (2 * o.tessellation)))
+      throw InputError(o.where, fmt::format("{}: tessellation {} makes {} triangles of its {}; at "
+                                            "most {} (lower tessellation)",
+                                            o.mesh.string(), o.tessellation, count, m.faces.size(),
+                                            kMaxSubdividedTriangles));
+    m = subdivide_midpoints(m, o.tessellation);
+  }
   const auto b = m.bounds();
   const Vec3 centre = 0.5 * (b[0] + b[1]);
   for (Vec3& v : m.vertices) v -= centre;
@@ -46,9 +60,11 @@ TriangleMesh mesh_triangles(const ObjectConfig& o) {
 }
 
 // Disk: rim segments (at least 8 for a recognisable circle); sphere: subdivision level of an
-// icosahedron (4 = 5120 triangles; 7 = 327680, beyond which the triangle count explodes).
+// icosahedron (4 = 5120 triangles; 7 = 327680, beyond which the triangle count explodes); mesh:
+// midpoint subdivision levels (0: the file's triangles; 5: 1024x them).
 constexpr TessellationRange kDiskSegments{64, 8, 1 << 16};
 constexpr TessellationRange kSphereLevels{4, 0, 7};
+constexpr TessellationRange kMeshLevels{0, 0, 5};
 
 // Defaults: render sizes in metres; library proportions (a glyph's 5 x 7 cells, 1 deep).
 const ShapeType kShapes[] = {
@@ -57,7 +73,7 @@ const ShapeType kShapes[] = {
     {ShapeKind::Box, "box", 3, {0.3, 0.3, 0.3}, {1, 1, 1}, {}, solid_box, box_triangles},
     {ShapeKind::Sphere, "sphere", 1, {0.2}, {0.5}, kSphereLevels, ball_box, sphere_triangles},
     {ShapeKind::Glyph, "glyph", 3, {0.25, 0.35, 0.05}, {5, 7, 1}, {}, solid_box, glyph_triangles},
-    {ShapeKind::Mesh, "mesh", 0, {}, {}, {}, mesh_box, mesh_triangles},
+    {ShapeKind::Mesh, "mesh", 0, {}, {}, kMeshLevels, mesh_box, mesh_triangles},
 };
 
 constexpr std::string_view kNames[] = {"quad", "disk", "box", "sphere", "glyph", "mesh"};
@@ -102,7 +118,7 @@ void parse_tessellation(const ConfigNode& n, ObjectConfig& o) {
   if (r.hi > 0)
     o.tessellation = int(n.get_int("tessellation", r.fallback, r.lo, r.hi));
   else if (n.has("tessellation"))
-    n.child("tessellation").fail("only disks and spheres take 'tessellation'");
+    n.child("tessellation").fail("only disks, spheres and meshes take 'tessellation'");
 }
 
 void require_shape_keys(const ConfigNode& n, const ObjectConfig& o) {

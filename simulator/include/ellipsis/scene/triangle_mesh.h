@@ -19,4 +19,10 @@ struct TriangleMesh {
   std::array<Vec3, 2> bounds() const;
 };
 
+// `levels` rounds of midpoint subdivision: every triangle becomes four in its own plane (its
+// edges' midpoints shared with the neighbours, so a closed mesh stays closed). The surface, and
+// so every transient of it, is unchanged; the triangle count grows 4^levels. For measuring what
+// the triangle count alone costs.
+TriangleMesh subdivide_midpoints(const TriangleMesh& mesh, int levels);
+
 }  // namespace ellipsis
