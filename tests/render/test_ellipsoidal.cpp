@@ -137,6 +137,22 @@ TEST(Ellipsoidal, AgreesWithPathtraceOnTheBunny) {
   }
 }
 
+// The bunny's surface in 16x its triangles (midpoint subdivision, tessellation 2: 58,784, above
+// render.cluster_above, so the two-level choice) has the same transient as the 3674-triangle
+// bunny (the one-level choice): two independent estimators of one integral.
+TEST(Ellipsoidal, SubdividedMeshKeepsTheMean) {
+  const RenderConfig coarse =
+      parse(low_res_bunny(2, "method: ellipsoidal, samples: 16"), ELLIPSIS_SOURCE_DIR);
+  std::string fine_text = low_res_bunny(2, "method: ellipsoidal, samples: 16");
+  fine_text.replace(fine_text.find("scale: 0.052"), 12, "scale: 0.052, tessellation: 2");
+  const RenderConfig fine = parse(fine_text, ELLIPSIS_SOURCE_DIR);
+  ASSERT_EQ(fine.objects.at(0).tessellation, 2);
+  for (int point = 0; point < 4; point += 3) {
+    const BinStats a = replicate(coarse, 12, point), b = replicate(fine, 12, point);
+    expect_same_mean(a, b, "point " + std::to_string(point));
+  }
+}
+
 TEST(Ellipsoidal, AllocationAndVisibilityGuideKeepTheMean) {
   // Proportional allocation and the visibility guide only move samples: the expectation is the
   // same as with uniform allocation and no guide. guide_rays = 16 x the triangle count on a

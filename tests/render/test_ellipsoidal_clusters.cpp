@@ -1,6 +1,7 @@
 // The ellipsoidal connection's two-level choice (render/ellipsoidal_connection.h, "Two-level
-// choice"; docs/rendering.md, "Clusters"): the cut of the BVH, each cluster's area moments against
-// brute force, the estimate against the one-level choice per bin, and determinism.
+// choice"; docs/rendering.md, "Clusters"): the cut of the BVH, each cluster's area moments and
+// normal cone against brute force, the estimate against the one-level choice per bin, and
+// determinism.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -57,8 +58,28 @@ TEST(EllipsoidalClusters, CutCoversEveryTriangleOnceWithItsAreaMoments) {
     }
     EXPECT_NEAR(cl.area, area, 1e-15);
     EXPECT_EQ(mesh.area[cl.representative], largest);
+    // The normal cone holds every normal, and is no wider than the widest of them.
+    EXPECT_NEAR(cl.normal.norm(), 1.0, 1e-12);
+    EXPECT_NEAR(cl.cone_cos * cl.cone_cos + cl.cone_sin * cl.cone_sin, 1.0, 1e-12);
+    double lowest = 1.0;
+    for (std::uint32_t s = cl.slot_begin; s < cl.slot_end; ++s)
+      lowest = std::min(lowest, cl.normal.dot(bvh.slot_triangle(s).normal()));
+    EXPECT_NEAR(lowest, cl.cone_cos, 1e-12);
+    EXPECT_GT(cl.cone_cos, 0.5);  // a sphere's 16 neighbouring facets bend by far less than 60 deg
   }
   EXPECT_EQ(next, bvh.size());
+  // The axis is the area-weighted mean normal: for a flat quad, the quad's normal, cone 0.
+  {
+    const RenderConfig q =
+        parse("scene: {objects: [{shape: quad, size: [0.2, 0.2], position: [0, 0, 0.5]}]}\n"
+              "render: {method: ellipsoidal, samples: 1}\n");
+    const Scene qs = build_scene(q);
+    const PathLengthBvh qb = PathLengthBvh::from_mesh(qs.vertices, qs.faces);
+    const ConnectionMesh qm(qb);
+    ASSERT_EQ(qm.clusters.size(), 1u);
+    EXPECT_NEAR(std::abs(qm.clusters[0].normal.z()), 1.0, 1e-12);
+    EXPECT_NEAR(qm.clusters[0].cone_cos, 1.0, 1e-12);
+  }
   // Centroid and covariance of one cluster's area against area-uniform random points.
   const ConnectionMesh::Cluster& cl = mesh.clusters[mesh.clusters.size() / 2];
   std::vector<double> cdf;

@@ -1,6 +1,6 @@
 // The visibility guide: anchor lattice stride from the ray budget, exact bits at anchors,
 // bilinear interpolation between them, near-visibility from the next anchors out, the floor,
-// large triangles left alone, and "no guide" cases.
+// large triangles left alone, "no guide" cases, and a subset's weights bit for bit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -109,6 +109,22 @@ TEST(VisibilityGuide, ExactAtAnchorsAndBilinearBetween) {
     EXPECT_DOUBLE_EQ(half.weight(3, f), want) << f;
     EXPECT_EQ(half.weight(4, f), all.weight(4, f)) << f;
   }
+}
+
+TEST(VisibilityGuide, SubsetHasTheSameWeightsInItsOrder) {
+  const GuideScene s = load_guide_scene(kScene);
+  const EmbreeScene rays(s.scene);
+  const std::vector<double> points(4, 0.0);
+  for (double budget : {1e6, 20.0}) {  // stride 1 and 2 (interpolated cells)
+    const VisibilityGuide g(rays, s.geometry.sensors, s.centroids, points, budget);
+    const std::vector<std::uint32_t> ids{3, 0, 0, 2};
+    const VisibilityGuide sub = g.subset(ids);
+    EXPECT_EQ(sub.stride(), g.stride());
+    for (std::size_t p = 0; p < s.geometry.sensors.size(); ++p)
+      for (std::size_t j = 0; j < ids.size(); ++j)
+        EXPECT_EQ(sub.weight(p, std::uint32_t(j)), g.weight(p, ids[j])) << p << " " << j;
+  }
+  EXPECT_TRUE(VisibilityGuide().subset({0, 1}).empty());  // no guide: none in the subset either
 }
 
 }  // namespace

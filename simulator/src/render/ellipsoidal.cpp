@@ -128,6 +128,7 @@ class EllipsoidalEstimator final : public Estimator {
       if (g.mode != CaptureMode::Confocal)
         m_laser_guide = VisibilityGuide(rays, g.lasers, m_centroid, m_mesh.diameter, budget);
     }
+    if (m_clustered) gather_representatives();
   }
 
   const char* name() const override { return "ellipsoidal"; }
@@ -172,10 +173,49 @@ class EllipsoidalEstimator final : public Estimator {
       // Hidden from all four anchors of a grid: rarely picked (5 % weight) and its samples
       // mostly occluded, so the cheap uniform tau model will do (still p > 0: unbiased).
       const bool fine = ws > VisibilityGuide::kFloor && wl > VisibilityGuide::kFloor;
-      return TriangleImportance{m_mesh.area[id] * proxy(id, l, s) * ws * wl, fine, ws * wl};
+      const Vec3& n = m_normal[id];
+      const double p = proxy(m_centroid[id], m_scene.albedo[id], l, s,
+                             [&n](const Vec3& d, double inv_len) { return n.dot(d) * inv_len; });
+      return TriangleImportance{m_mesh.area[id] * p * ws * wl, fine, ws * wl};
     };
-    build_choice(conn, l, s, t0, dt, k0, k1, importance_of);
+    // A cluster's importance, for its whole area: its representative's centroid, albedo and
+    // guide weights with the cluster's normal cone, read from cluster-ordered copies.
+    const auto cluster_importance_of = [this, si, li, one_leg, &l, &s](std::uint32_t c) {
+      const Representative& r = m_representatives[c];
+      const double ws = m_cluster_sensor_guide.weight(si, c);
+      const double wl =
+          one_leg ? 1.0 : (m_laser_guide.empty() ? 1.0 : m_cluster_laser_guide.weight(li, c));
+      // The cosines at the cluster's best-facing normal (its normal cone), not the
+      // representative's: a cluster across a fold or a silhouette has triangles facing the spots
+      // where its largest one is edge-on (on a 940,544-triangle bunny such a cluster, picked at
+      // 1/1000 of its neighbours' weight, made a bin 5000x its reference).
+      const auto facing = [&r](const Vec3& d, double inv_len) {
+        const double a = std::min(1.0, std::abs(r.normal.dot(d)) * inv_len);
+        if (r.cone_cos <= a) return 1.0;  // the direction is inside the cone (or its mirror)
+        return a * r.cone_cos + std::sqrt(1.0 - a * a) * r.cone_sin;
+      };
+      const double importance = r.area * proxy(r.centroid, r.albedo, l, s, facing) * ws * wl;
+      return TriangleImportance{r.area > 0.0 ? importance * r.area_ratio : 0.0, true, ws * wl};
+    };
+    build_choice(conn, l, s, t0, dt, k0, k1, importance_of, cluster_importance_of);
     return true;
+  }
+
+  // The clusters' representatives (ConnectionMesh::Cluster) and the guides restricted to them,
+  // in cluster order: a pair's setup reads one of each per cluster, in order.
+  void gather_representatives() {
+    std::vector<std::uint32_t> ids;
+    for (const ConnectionMesh::Cluster& cl : m_mesh.clusters) {
+      const std::uint32_t id = cl.representative;
+      ids.push_back(id);
+      const double a = m_mesh.area[id];
+      m_representatives.push_back({m_centroid[id], cl.normal, cl.cone_cos, cl.cone_sin,
+                                   m_scene.albedo[id], a, a > 0.0 ? cl.area / a : 0.0});
+    }
+    // (Counting a cluster visible where any of its triangles is, instead of its representative,
+    // made a 940,544-triangle bunny's error 2 % larger at 8 samples.)
+    m_cluster_sensor_guide = m_sensor_guide.subset(ids);
+    m_cluster_laser_guide = m_laser_guide.subset(ids);
   }
 
   // The bins of the pair conn was set up for with an allocation weight, and their sum.
@@ -253,20 +293,18 @@ class EllipsoidalEstimator final : public Estimator {
 
   // The connection's choice for the pair (l, s): its triangles (or clusters, above
   // render.cluster_above) and their weights in every bin of k0..k1.
-  template <class ImportanceOf>
+  template <class ImportanceOf, class ClusterImportanceOf>
   void build_choice(EllipsoidalConnection& conn, const WallSpot& l, const WallSpot& s, double t0,
-                    double dt, int k0, int k1, const ImportanceOf& importance_of) const {
+                    double dt, int k0, int k1, const ImportanceOf& importance_of,
+                    const ClusterImportanceOf& cluster_importance_of) const {
     // The opaque rule holds for the whole plane: l and s on opposite sides, no contribution
     // (about half a closed mesh). Tested in the query, before the exact range: the candidates
     // and their order are the same as when such triangles got importance 0.
     if (m_clustered) {
-      // A cluster's importance: its representative's, for the cluster's whole area.
       const std::size_t nc = conn.query_clusters(l.p, s.p, t0, dt, k0, k1, true, importance_of);
       for (std::size_t i = 0; i < nc; ++i) {
-        const ConnectionMesh::Cluster& cl = m_mesh.clusters[conn.cluster(i)];
-        const TriangleImportance r = importance_of(cl.representative);
-        const double a = m_mesh.area[cl.representative];
-        conn.set_importance(i, a > 0.0 ? r.importance * (cl.area / a) : 0.0, true, r.visible_share);
+        const TriangleImportance r = cluster_importance_of(conn.cluster(i));
+        conn.set_importance(i, r.importance, true, r.visible_share);
       }
     } else {
       const std::size_t nt = conn.query(l.p, s.p, t0, dt, k0, k1, /*same_side_only=*/true);
@@ -327,13 +365,16 @@ class EllipsoidalEstimator final : public Estimator {
 
   // Integrand proxy for picking triangles: f at the centroid with floors on the cosines, so it
   // is positive for every candidate on the right side (the exact f is used in the estimate).
-  double proxy(std::uint32_t id, const WallSpot& l, const WallSpot& s) const {
-    const Vec3 dl = m_centroid[id] - l.p, ds = m_centroid[id] - s.p;
+  // (A triangle's centroid and albedo; facing(d, 1 / |d|) the cosine of its normal with d.)
+  template <class Facing>
+  static double proxy(const Vec3& centroid, double albedo, const WallSpot& l, const WallSpot& s,
+                      const Facing& facing) {
+    const Vec3 dl = centroid - l.p, ds = centroid - s.p;
     const double dl2 = dl.squaredNorm(), ds2 = l.p == s.p ? dl2 : ds.squaredNorm();
     const double il = 1.0 / std::sqrt(dl2), is = l.p == s.p ? il : 1.0 / std::sqrt(ds2);
     const double cl = std::max(l.n.dot(dl) * il, 1e-2), cs = std::max(s.n.dot(ds) * is, 1e-2);
-    const double cxl = m_normal[id].dot(dl) * il, cxs = m_normal[id].dot(ds) * is;
-    return m_scene.albedo[id] * cl * cs * (std::abs(cxl * cxs) + 1e-4) / (dl2 * ds2);
+    const double cxl = facing(dl, il), cxs = facing(ds, is);
+    return albedo * cl * cs * (std::abs(cxl * cxs) + 1e-4) / (dl2 * ds2);
   }
 
   // V(l, x) V(x, s), each leg skipped where it is provably free.
@@ -362,6 +403,17 @@ class EllipsoidalEstimator final : public Estimator {
   bool m_pair_allocation = true;                  // render.pair_allocation
   double m_weight_per_bin = 0.0;                  // its reference (0: off)
   VisibilityGuide m_sensor_guide, m_laser_guide;  // the laser guide only for l != s
+  // Clusters (m_clustered): each one's representative triangle and normal cone, and the guides
+  // restricted to the representatives in cluster order (VisibilityGuide::subset).
+  struct Representative {
+    Vec3 centroid;
+    Vec3 normal;                // the cluster's normal cone: its axis,
+    double cone_cos, cone_sin;  // the cosine and sine of its half-angle
+    double albedo, area;
+    double area_ratio;  // the cluster's area over the representative's
+  };
+  std::vector<Representative> m_representatives;
+  VisibilityGuide m_cluster_sensor_guide, m_cluster_laser_guide;
   VisibilityMode m_visibility = VisibilityMode::Rays;
   std::unique_ptr<LongerPaths> m_paths;
   int m_min_order = 3;

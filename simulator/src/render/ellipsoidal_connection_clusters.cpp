@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ellipsis/core/bspline_bump.h"
 #include "ellipsis/render/ellipsoidal_connection.h"
 
 namespace ellipsis {
@@ -11,7 +12,7 @@ namespace ellipsis {
 namespace {
 
 // Uniform share of a cluster's modelled path-length density (over its box's range): keeps every
-// bin the box reaches choosable whatever the normal model says.
+// bin the box reaches choosable whatever the bump model says.
 constexpr double kClusterUniformShare = 0.02;
 
 // The leaf slots [begin, end) under every node (depth first: the first child follows its parent,
@@ -28,6 +29,26 @@ void node_slots(const PathLengthBvh& bvh, std::uint32_t node, std::vector<std::u
   node_slots(bvh, nd.offset, begin, end);
   (*begin)[node] = (*begin)[node + 1];
   (*end)[node] = (*end)[nd.offset];
+}
+
+// The cone of the cluster's normals (ConnectionMesh::Cluster::normal, cone_cos, cone_sin).
+void normal_cone(const PathLengthBvh& bvh, const std::vector<double>& area,
+                 ConnectionMesh::Cluster* c) {
+  Vec3 sum = Vec3::Zero();
+  for (std::uint32_t s = c->slot_begin; s < c->slot_end; ++s)
+    sum += area[bvh.order()[s]] * bvh.slot_triangle(s).normal();
+  const double n = sum.norm();
+  if (!(n > 1e-12 * c->area)) {  // normals that cancel (a folded cluster): every direction
+    c->cone_cos = -1.0;
+    c->cone_sin = 0.0;
+    return;
+  }
+  c->normal = sum / n;
+  double lowest = 1.0;
+  for (std::uint32_t s = c->slot_begin; s < c->slot_end; ++s)
+    lowest = std::min(lowest, c->normal.dot(bvh.slot_triangle(s).normal()));
+  c->cone_cos = std::clamp(lowest, -1.0, 1.0);
+  c->cone_sin = std::sqrt(1.0 - c->cone_cos * c->cone_cos);
 }
 
 }  // namespace
@@ -73,6 +94,7 @@ std::vector<ConnectionMesh::Cluster> cut_clusters(const PathLengthBvh& bvh,
       for (const Vec3& p : {t.p0, t.p1, t.p2}) m += (p - g) * (p - g).transpose() / 12.0;
       c.spread += area[bvh.order()[s]] / c.area * m;
     }
+    normal_cone(bvh, area, &c);
     out.push_back(c);
   }
   return out;
@@ -143,19 +165,20 @@ void EllipsoidalConnection::build_cluster_choices() {
     if (!(m_cluster_importance[i] > 0.0)) continue;
     const PathLengthRange& r = m_cluster_ranges[i];
     const double inv_span = 1.0 / std::max(r.max - r.min, 1e-300);
-    const double mean = m_cluster_tau[i][0], sigma = m_cluster_tau[i][1];
-    const double inv_s = sigma > 0.0 ? 1.0 / (sigma * std::sqrt(2.0)) : 0.0;
-    const auto cdf = [&](double t) {
-      return sigma > 0.0 ? 0.5 * std::erfc((mean - t) * inv_s) : (t >= mean ? 1.0 : 0.0);
-    };
+    const BSplineBump bump(m_cluster_tau[i][0], m_cluster_tau[i][1]);
+    double cdf_lo = -1.0;  // the CDF at the current bin's lower end, carried across bins
     for (int k = m_cluster_state[i].k_first; k <= m_cluster_state[i].k_last; ++k) {
       const double tau0 = std::max(0.0, m_t0 + k * m_dt), tau1 = m_t0 + (k + 1) * m_dt;
       const double lo = std::max(tau0, r.min), hi = std::min(tau1, r.max);
       const double len = std::max(0.0, hi - lo);
-      // The share of its area in the bin: a normal density around the centroid's path length,
-      // mixed with a uniform one over the box's range (positive wherever the box reaches).
+      // The share of its area in the bin: a normal-like bump (core/bspline_bump.h) around the
+      // centroid's path length with its first-order spread, mixed with a uniform density over
+      // the box's range (positive wherever the box reaches). A bin's lower end is the previous
+      // one's upper end (the same expression), so its CDF is carried.
+      const double c_lo = cdf_lo >= 0.0 ? cdf_lo : bump.cdf(lo), c_hi = bump.cdf(hi);
+      cdf_lo = c_hi;
       const double share = kClusterUniformShare * len * inv_span +
-                           (1.0 - kClusterUniformShare) * (cdf(hi) - cdf(lo));
+                           (1.0 - kClusterUniformShare) * (c_hi - c_lo);
       const double w = len > 0.0 ? m_cluster_importance[i] * share : 0.0;
       m_cands[m_fill[std::size_t(k - m_k0)]++] = {std::uint32_t(i), -1, w, 0.0};
       m_bin_weight[std::size_t(k - m_k0)] += w;

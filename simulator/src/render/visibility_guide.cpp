@@ -82,6 +82,24 @@ VisibilityGuide::VisibilityGuide(const EmbreeScene& rays, const SpotGrid& grid,
   }
 }
 
+VisibilityGuide VisibilityGuide::subset(const std::vector<std::uint32_t>& ids) const {
+  VisibilityGuide g;
+  if (empty()) return g;
+  g.m_triangles = ids.size();
+  g.m_stride = m_stride;
+  g.m_cells = m_cells;
+  const auto gather = [&](const std::vector<std::uint8_t>& from, std::vector<std::uint8_t>* to) {
+    const std::size_t rows = from.size() / m_triangles;
+    to->resize(rows * ids.size());
+    for (std::size_t r = 0; r < rows; ++r)
+      for (std::size_t j = 0; j < ids.size(); ++j)
+        (*to)[r * ids.size() + j] = from[r * m_triangles + ids[j]];
+  };
+  gather(m_bits, &g.m_bits);
+  gather(m_near, &g.m_near);
+  return g;
+}
+
 // m_near for every anchor interval (x0, y0), indexed like its first anchor x0 * nay + y0: the OR of
 // the bits of anchors x0 - 1 .. x0 + 2 by y0 - 1 .. y0 + 2 (clipped to the lattice).
 void VisibilityGuide::build_near(std::size_t nax, std::size_t nay) {

@@ -59,6 +59,10 @@ struct ConnectionMesh {
     std::uint32_t representative = 0;                  // original id of its largest triangle
     Vec3 centroid = Vec3::Zero();                      // of its area
     Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();  // covariance of its area about centroid
+    // The cone of its triangles' normals: the unit axis (their area-weighted mean) and the cosine
+    // and sine of the half-angle holding every normal (cone_cos = -1: all directions).
+    Vec3 normal = Vec3::UnitZ();
+    double cone_cos = 1, cone_sin = 0;
   };
   explicit ConnectionMesh(const PathLengthBvh& bvh);
   const PathLengthBvh& bvh;

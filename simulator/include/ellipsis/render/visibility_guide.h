@@ -47,6 +47,12 @@ class VisibilityGuide {
   VisibilityGuide(const EmbreeScene& rays, const SpotGrid& grid, const std::vector<Vec3>& centroids,
                   const std::vector<double>& diameters, double max_rays);
 
+  // The same guide restricted to triangles ids[0..): its triangle j is ids[j], with the same
+  // weights bit for bit. For lookups in another order than the triangles' (a mesh's cluster
+  // representatives, in cluster order: reading the full guide at their scattered ids missed the
+  // cache on nearly every read).
+  VisibilityGuide subset(const std::vector<std::uint32_t>& ids) const;
+
   bool empty() const { return m_bits.empty(); }
   int stride() const { return m_stride; }
   // In [kFloor, 1]: the interpolated visibility of triangle `triangle` from spot `point`, at
