@@ -22,8 +22,9 @@
 //     8 samples: the same rel L2 as proportional, a 99.9th-percentile bin error 1.4 x lower
 //     (docs/rendering.md, "Sample allocation");
 //   - clusters (render.cluster_above): on large meshes a cluster of triangles is chosen first, by
-//     its representative triangle's importance for its whole area, and its triangles are set
-//     up when a sample first picks it (ellipsoidal_connection.h, "Two-level choice");
+//     its representative triangle's importance (its cosines at the cluster's normal cone) for its
+//     whole area, and its triangles are set up when a sample first picks it
+//     (ellipsoidal_connection.h, "Two-level choice");
 //   - the visibility guide (render.guide_rays, visibility_guide.h): rays from coarse lattices of
 //     laser and sensor spots to every triangle's centroid scale the importance, floored at 5 %
 //     (50 % where a nearby anchor sees it), so hidden triangles are rarely picked (each sample's
