@@ -13,6 +13,7 @@
 #include "ellipsis/scene/mesh_loader.h"
 #include "ellipsis/scene/scene.h"
 #include "ellipsis/scene/shapes.h"
+#include "io/io_test_util.h"
 
 namespace ellipsis {
 namespace {
@@ -155,18 +156,14 @@ TEST(Scene, MeshTessellationSubdividesAndIsBounded) {
   for (int i = 0; i < 4097; ++i)
     big << "f " << 3 * i + 1 << " " << 3 * i + 2 << " " << 3 * i + 3 << "\n";
   big.close();
-  try {
-    build_scene(
-        parse("scene: {objects: [{shape: mesh, mesh: big.obj, scale: 1e-4, tessellation: 5, "
-              "position: [0, 0, 1]}]}",
-              d));
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("scene.yaml:1"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("4195328 triangles"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("lower tessellation"), std::string::npos) << msg;
-  }
+  test::expect_input_error(
+      [&] {
+        build_scene(
+            parse("scene: {objects: [{shape: mesh, mesh: big.obj, scale: 1e-4, tessellation: 5, "
+                  "position: [0, 0, 1]}]}",
+                  d));
+      },
+      {"scene.yaml:1", "4195328 triangles", "lower tessellation"});
 }
 
 void expect_mesh_error(const std::string& name, const std::string& content, const std::string& needle) {
