@@ -195,8 +195,8 @@ class EllipsoidalEstimator final : public Estimator {
         if (r.cone_cos <= a) return 1.0;  // the direction is inside the cone (or its mirror)
         return a * r.cone_cos + std::sqrt(1.0 - a * a) * r.cone_sin;
       };
-      const double importance = r.area * proxy(r.centroid, r.albedo, l, s, facing) * ws * wl;
-      return TriangleImportance{r.area > 0.0 ? importance * r.area_ratio : 0.0, true, ws * wl};
+      return TriangleImportance{r.area * proxy(r.centroid, r.albedo, l, s, facing) * ws * wl, true,
+                                ws * wl};
     };
     build_choice(conn, l, s, t0, dt, k0, k1, importance_of, cluster_importance_of);
     return true;
@@ -209,9 +209,8 @@ class EllipsoidalEstimator final : public Estimator {
     for (const ConnectionMesh::Cluster& cl : m_mesh.clusters) {
       const std::uint32_t id = cl.representative;
       ids.push_back(id);
-      const double a = m_mesh.area[id];
-      m_representatives.push_back({m_centroid[id], cl.normal, cl.cone_cos, cl.cone_sin,
-                                   m_scene.albedo[id], a, a > 0.0 ? cl.area / a : 0.0});
+      m_representatives.push_back(
+          {m_centroid[id], cl.normal, cl.cone_cos, cl.cone_sin, m_scene.albedo[id], cl.area});
     }
     // (Counting a cluster visible where any of its triangles is, instead of its representative,
     // made a 940,544-triangle bunny's error 2 % larger at 8 samples.)
@@ -410,8 +409,8 @@ class EllipsoidalEstimator final : public Estimator {
     Vec3 centroid;
     Vec3 normal;                // the cluster's normal cone: its axis,
     double cone_cos, cone_sin;  // the cosine and sine of its half-angle
-    double albedo, area;
-    double area_ratio;  // the cluster's area over the representative's
+    double albedo;              // the representative's
+    double area;                // the cluster's
   };
   std::vector<Representative> m_representatives;
   VisibilityGuide m_cluster_sensor_guide, m_cluster_laser_guide;

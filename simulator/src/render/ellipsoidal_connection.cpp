@@ -71,10 +71,10 @@ ConnectionMesh::ConnectionMesh(const PathLengthBvh& b) : bvh(b) {
     edge_length2.push_back(
         {(t.p1 - t.p0).squaredNorm(), (t.p2 - t.p1).squaredNorm(), (t.p0 - t.p2).squaredNorm()});
   }
-  clusters = cut_clusters(bvh, area);
   slot_normal.reserve(n);
   for (std::size_t s = 0; s < n; ++s)
     slot_normal.push_back(bvh.slot_triangle(std::uint32_t(s)).normal());
+  clusters = cut_clusters(bvh, area, slot_normal);
 }
 
 // The "tent" model of how a small triangle's area is distributed over path length: for a

@@ -33,10 +33,10 @@ void node_slots(const PathLengthBvh& bvh, std::uint32_t node, std::vector<std::u
 
 // The cone of the cluster's normals (ConnectionMesh::Cluster::normal, cone_cos, cone_sin).
 void normal_cone(const PathLengthBvh& bvh, const std::vector<double>& area,
-                 ConnectionMesh::Cluster* c) {
+                 const std::vector<Vec3>& slot_normal, ConnectionMesh::Cluster* c) {
   Vec3 sum = Vec3::Zero();
   for (std::uint32_t s = c->slot_begin; s < c->slot_end; ++s)
-    sum += area[bvh.order()[s]] * bvh.slot_triangle(s).normal();
+    sum += area[bvh.order()[s]] * slot_normal[s];
   const double n = sum.norm();
   if (!(n > 1e-12 * c->area)) {  // normals that cancel (a folded cluster): every direction
     c->cone_cos = -1.0;
@@ -46,7 +46,7 @@ void normal_cone(const PathLengthBvh& bvh, const std::vector<double>& area,
   c->normal = sum / n;
   double lowest = 1.0;
   for (std::uint32_t s = c->slot_begin; s < c->slot_end; ++s)
-    lowest = std::min(lowest, c->normal.dot(bvh.slot_triangle(s).normal()));
+    lowest = std::min(lowest, c->normal.dot(slot_normal[s]));
   c->cone_cos = std::clamp(lowest, -1.0, 1.0);
   c->cone_sin = std::sqrt(1.0 - c->cone_cos * c->cone_cos);
 }
@@ -55,7 +55,8 @@ void normal_cone(const PathLengthBvh& bvh, const std::vector<double>& area,
 
 // The highest nodes with at most kClusterTriangles triangles, in leaf order.
 std::vector<ConnectionMesh::Cluster> cut_clusters(const PathLengthBvh& bvh,
-                                                  const std::vector<double>& area) {
+                                                  const std::vector<double>& area,
+                                                  const std::vector<Vec3>& slot_normal) {
   std::vector<ConnectionMesh::Cluster> out;
   if (bvh.nodes().empty()) return out;
   std::vector<std::uint32_t> begin(bvh.nodes().size()), end(bvh.nodes().size());
@@ -94,7 +95,7 @@ std::vector<ConnectionMesh::Cluster> cut_clusters(const PathLengthBvh& bvh,
       for (const Vec3& p : {t.p0, t.p1, t.p2}) m += (p - g) * (p - g).transpose() / 12.0;
       c.spread += area[bvh.order()[s]] / c.area * m;
     }
-    normal_cone(bvh, area, &c);
+    normal_cone(bvh, area, slot_normal, &c);
     out.push_back(c);
   }
   return out;

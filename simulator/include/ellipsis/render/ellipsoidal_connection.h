@@ -73,9 +73,10 @@ struct ConnectionMesh {
 };
 
 // The highest BVH nodes with at most kClusterTriangles triangles, in leaf order (for
-// ConnectionMesh::clusters).
+// ConnectionMesh::clusters; area by original id, slot_normal in leaf order).
 std::vector<ConnectionMesh::Cluster> cut_clusters(const PathLengthBvh& bvh,
-                                                  const std::vector<double>& area);
+                                                  const std::vector<double>& area,
+                                                  const std::vector<Vec3>& slot_normal);
 
 // What the caller knows of one triangle (original id) when a cluster opens: the arguments of
 // set_importance.
