@@ -189,10 +189,16 @@ TEST(PassSchedule, FittedPassesFillTheBudget) {
   EXPECT_GT(probes, 0);
   EXPECT_GT(model.per_sample, 0.0);
   probes = 0;
+  const UnitCost carried = model;
   const PassRecord again = run_passes(blocks, limits, probe, unit);
   EXPECT_EQ(probes, 0);
-  // (0.2 / 16 - setup) / per = 105 samples in one pass.
-  EXPECT_GE(again.min_samples(), 70);
+  // The first segment is planned from the carried cost alone: its fit for the whole budget (one
+  // sample either way for the microseconds between the call and the plan). A wall-clock bound
+  // here ((0.2 / 16 - setup) / per = 105 samples, >= 70 asserted) failed once on a loaded CI
+  // machine at 69: the carried cost had itself been measured under that load.
+  ASSERT_FALSE(again.samples.empty());
+  EXPECT_NEAR(double(again.samples[0]), double(nearest_units(carried, blocks, 0.2)), 1.0);
+  EXPECT_GE(again.min_samples(), 1);
 }
 
 // One pass of 2^20 samples per bin would take hours; the budget still holds (the first pass, one
