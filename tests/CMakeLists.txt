@@ -15,7 +15,7 @@ set(ELLIPSIS_SLOW_TESTS
     "EvaluateDataset.*"                                # renders and evaluates a dataset (~10 s)
     "Ellipsoidal.AllocationAndVisibilityGuide*"        # statistical: many independent renders
     "Ellipsoidal.AgreesWithPathtraceOnTheBunny"        # statistical: two estimators agree
-    "Ellipsoidal.SubdividedMeshKeepsTheMean"           # statistical: 24 renders, 58,784 triangles
+    "Ellipsoidal.SubdividedMeshKeepsTheMean"           # statistical: 44 renders, 58,784 triangles
     "TimeBudget.HoldsWhenOnePassIsLongerThanTheBudget" # a 1 s budget, timed
     "TimeBudget.PartialLastPassIsUnbiased"             # statistical: 32 renders
     "SensorFit.*"                                      # per-scan-point fits (~5-10 s each)

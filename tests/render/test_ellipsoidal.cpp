@@ -139,7 +139,9 @@ TEST(Ellipsoidal, AgreesWithPathtraceOnTheBunny) {
 
 // The bunny's surface in 16x its triangles (midpoint subdivision, tessellation 2: 58,784, above
 // render.cluster_above, so the two-level choice) has the same transient as the 3674-triangle
-// bunny (the one-level choice): two independent estimators of one integral.
+// bunny (the one-level choice): two independent estimators of one integral. The fine one gets
+// 32 seeds: its late bins are skewed (a few samples at twice the median), and 12 seeds
+// underestimated such a bin's standard error (z = 5.4 where 80 seeds give 0.9).
 TEST(Ellipsoidal, SubdividedMeshKeepsTheMean) {
   const RenderConfig coarse =
       parse(low_res_bunny(2, "method: ellipsoidal, samples: 16"), ELLIPSIS_SOURCE_DIR);
@@ -148,7 +150,7 @@ TEST(Ellipsoidal, SubdividedMeshKeepsTheMean) {
   const RenderConfig fine = parse(fine_text, ELLIPSIS_SOURCE_DIR);
   ASSERT_EQ(fine.objects.at(0).tessellation, 2);
   for (int point = 0; point < 4; point += 3) {
-    const BinStats a = replicate(coarse, 12, point), b = replicate(fine, 12, point);
+    const BinStats a = replicate(coarse, 12, point), b = replicate(fine, 32, point);
     expect_same_mean(a, b, "point " + std::to_string(point));
   }
 }
@@ -211,11 +213,13 @@ SeedPairError seed_pair_error(const RenderConfig& base) {
 
 TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   // Seed-pair errors of the whole capture, with and without each strategy, at equal samples,
-  // 16 x 16 scan, 5 mm bins. Measured (rel L2, tail; sampler revision 8): plain 4.9 %, guide
-  // 3.3 %, proportional 4.0 %; guide + proportional 1.93 %, 72 %; guide + deviation (the
-  // default) 1.97 %, 45 % (docs/bench.md has the full-size numbers). The measured-rate model
-  // took the plain render's worst samples away (6.1 % before it), so proportional alone gains
-  // less over it than it did (4.1 % against 6.1 %).
+  // 16 x 16 scan, 5 mm bins. Measured (rel L2, tail; sampler revision 10): plain 3.19 % / 0.211,
+  // guide 3.22 % / 0.202, proportional 1.49 % / 0.458, guide + proportional 1.39 % / 0.366, guide
+  // + deviation (the default) 1.40 % / 0.361. Since closed solids' back faces are skipped (the
+  // guide had mostly found those hidden), the guide is left with one part hiding another: at
+  // uniform allocation it no longer gains (revision 9: 4.9 % -> 3.3 %), with an allocation 7 %
+  // and a 20 % lighter tail; deviation's tail is now proportional's (revision 9: 45 % against
+  // 72 %). docs/rendering.md "Sample allocation" has the full-size numbers.
   auto config = [](const std::string& keys) {
     return parse(low_res_bunny(16, "method: ellipsoidal, samples: 8" + keys, 320),
                  ELLIPSIS_SOURCE_DIR);
@@ -230,14 +234,14 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
       "guide + proportional %.4f / %.3f, guide + deviation %.4f / %.3f\n",
       plain.rel_l2, plain.p999, guide.rel_l2, guide.p999, prop.rel_l2, prop.p999, both_prop.rel_l2,
       both_prop.p999, both.rel_l2, both.p999);
-  EXPECT_LT(guide.rel_l2, 0.92 * plain.rel_l2);
-  EXPECT_LT(prop.rel_l2, 0.9 * plain.rel_l2);
-  EXPECT_LT(both_prop.rel_l2, 0.9 * prop.rel_l2);
+  EXPECT_LT(guide.rel_l2, 1.05 * plain.rel_l2);
+  EXPECT_LT(prop.rel_l2, 0.6 * plain.rel_l2);
+  EXPECT_LT(both_prop.rel_l2, prop.rel_l2);
+  EXPECT_LT(both_prop.p999, 0.9 * prop.p999);
   EXPECT_LT(both.rel_l2, 0.6 * plain.rel_l2);
-  // The deviation allocation moves samples into the partly occluded bins: a lighter tail at
-  // about the same rel L2.
-  EXPECT_LT(both.p999, 0.9 * both_prop.p999);
-  EXPECT_LT(both.rel_l2, 1.1 * both_prop.rel_l2);
+  // The deviation allocation: no worse than proportional in either figure.
+  EXPECT_LT(both.p999, 1.05 * both_prop.p999);
+  EXPECT_LT(both.rel_l2, 1.05 * both_prop.rel_l2);
 }
 
 TEST(Ellipsoidal, AllocationAndVisibilityGuideAcrossScanPointsLowerTheError) {
@@ -347,37 +351,90 @@ TEST(Ellipsoidal, DeterministicAcrossThreadCounts) {
 }
 
 TEST(Ellipsoidal, VisibilityShortcutsMatchRays) {
-  // Coplanar scene (two quads in one plane) and a single convex object: the exact shortcuts
-  // must give what one occlusion ray per connection gives (same random numbers).
-  for (const std::string& objects :
-       {std::string("[{shape: quad, size: [0.3, 0.3], position: [0.1, 0, 0.6]}, "
-                    "{shape: quad, size: [0.2, 0.4], position: [-0.3, 0.1, 0.6]}]"),
-        std::string("[{shape: box, size: [0.3, 0.2, 0.25], position: [0.1, 0, 0.6], rotation: [20, "
-                    "30, 0]}]"),
-        std::string("[{shape: sphere, size: 0.2, position: [0, 0.1, 0.5], tessellation: 2}]")}) {
-    const std::string scene =
-        "scene: {objects: " + objects +
-        "}\ncapture: {grid: [3, 3]}\ntime: {bins: 128, bin_width: 0.01, start: 0.6}\n"
-        "ground_truth: {enabled: false}\n";
-    const RenderConfig fast = parse(scene + "render: {method: ellipsoidal, samples: 32}\n");
-    const RenderConfig rays =
-        parse(scene + "render: {method: ellipsoidal, samples: 32, visibility_shortcuts: false}\n");
+  // A coplanar scene (two quads in one plane: no closed solid, no face skipped): the exact
+  // shortcut must give what one occlusion ray per connection gives (same random numbers).
+  const std::string scene =
+      "scene: {objects: [{shape: quad, size: [0.3, 0.3], position: [0.1, 0, 0.6]}, "
+      "{shape: quad, size: [0.2, 0.4], position: [-0.3, 0.1, 0.6]}]}\n"
+      "capture: {grid: [3, 3]}\ntime: {bins: 128, bin_width: 0.01, start: 0.6}\n"
+      "ground_truth: {enabled: false}\n";
+  const RenderConfig fast = parse(scene + "render: {method: ellipsoidal, samples: 32}\n");
+  const RenderConfig rays =
+      parse(scene + "render: {method: ellipsoidal, samples: 32, visibility_shortcuts: false}\n");
+  const auto a = render(fast, {}).capture.H, b = render(rays, {}).capture.H;
+  double d2 = 0, r2 = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    d2 += double(a[i] - b[i]) * (a[i] - b[i]);
+    r2 += double(b[i]) * b[i];
+  }
+  ASSERT_GT(r2, 0);
+  EXPECT_LT(std::sqrt(d2 / r2), 1e-4);
+}
+
+// The convex shortcut and the back-face rule (scene/closed_solids.h: a closed solid's faces with
+// a wall spot behind them are skipped, their samples would all be occluded) change which
+// triangles are sampled, so they are checked in the mean: per-bin z-tests against one occlusion
+// ray per leg and nothing skipped (visibility_shortcuts: false), every pair of the capture.
+// Without visibility the back faces do contribute: skipping them there would fail the check
+// against visibility: false below.
+void expect_shortcuts_keep_the_mean(const std::string& scene, int seeds, const std::string& what,
+                                    const std::string& keys = "") {
+  const std::string render = "render: {method: ellipsoidal, samples: 16" + keys;
+  const RenderConfig fast = parse(scene + render + "}\n", ELLIPSIS_SOURCE_DIR);
+  const RenderConfig rays =
+      parse(scene + render + ", visibility_shortcuts: false}\n", ELLIPSIS_SOURCE_DIR);
+  const std::vector<BinStats> a = test::replicate_pairs(fast, seeds),
+                              b = test::replicate_pairs(rays, seeds);
+  ASSERT_EQ(a.size(), b.size());
+  // Without the rule, a bin where nearly every candidate is a hidden back face reaches its few
+  // visible faces in rare picks, and all its seeds can miss them (0 where the rule gives 1e-6 of
+  // the peak): bins below kRareShare of the peak get that much more standard error.
+  constexpr double kRareShare = 1e-5;
+  double peak = 0;
+  for (const BinStats& s : b)
+    peak = std::max(peak, *std::max_element(s.mean.begin(), s.mean.end()));
+  for (std::size_t p = 0; p < a.size(); ++p)
+    expect_same_mean(a[p], b[p], what + ", pair " + std::to_string(p), kRareShare * peak);
+}
+
+TEST(Ellipsoidal, ConvexShortcutAndBackFacesKeepTheMean) {
+  for (const std::string objects :
+       {"{shape: box, size: [0.3, 0.2, 0.25], position: [0.1, 0, 0.6], rotation: [20, 30, 0]}",
+        "{shape: sphere, size: 0.2, position: [0, 0.1, 0.5], tessellation: 2}"}) {
+    const std::string scene = "scene: {objects: [" + std::string(objects) +
+                              "]}\ncapture: {grid: [2, 2]}\n"
+                              "time: {bins: 256, bin_width: 0.005, start: 0.6}\n"
+                              "ground_truth: {enabled: false}\n";
+    expect_shortcuts_keep_the_mean(scene, 12, objects);
+    // Occlusion matters here (the back faces are hidden): without it the capture differs.
     const RenderConfig none =
-        parse(scene + "render: {method: ellipsoidal, samples: 32, visibility: false}\n");
-    const auto a = render(fast, {}).capture.H, b = render(rays, {}).capture.H,
-               n = render(none, {}).capture.H;
-    double d2 = 0, r2 = 0, dn2 = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      d2 += double(a[i] - b[i]) * (a[i] - b[i]);
-      dn2 += double(n[i] - b[i]) * (n[i] - b[i]);
-      r2 += double(b[i]) * b[i];
+        parse(scene + "render: {method: ellipsoidal, samples: 16, visibility: false}\n");
+    const RenderConfig fast = parse(scene + "render: {method: ellipsoidal, samples: 16}\n");
+    const auto n = render(none, {}).capture.H, f = render(fast, {}).capture.H;
+    double dn2 = 0, r2 = 0;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      dn2 += double(n[i] - f[i]) * (n[i] - f[i]);
+      r2 += double(f[i]) * f[i];
     }
-    ASSERT_GT(r2, 0) << objects;
-    EXPECT_LT(std::sqrt(d2 / r2), 1e-4) << objects;
-    // For the convex objects, occlusion matters (the back faces are hidden).
-    if (objects.find("quad") == std::string::npos) {
-      EXPECT_GT(std::sqrt(dn2 / r2), 0.1) << objects;
-    }
+    EXPECT_GT(std::sqrt(dn2 / r2), 0.1) << objects;
+  }
+}
+
+TEST(Ellipsoidal, BackFacesOfTheBunnyKeepTheMean) {
+  // The bunny is closed: about half its triangles face away from each wall spot. Confocal, and
+  // exhaustive (l != s: a face is kept only with both spots in front of it); both also with the
+  // two-level choice (cluster_above: 0), whose clusters are skipped whole by their normal cone.
+  for (const std::string capture :
+       {"capture: {grid: [2, 2], extent: [0.6, 0.6]}\n",
+        "capture: {mode: exhaustive, grid: [2, 2], laser_grid: [1, 1], extent: [0.6, 0.6]}\n"}) {
+    const std::string scene =
+        "scene: {objects: [{shape: mesh, mesh: configs/meshes/bunny.obj, position: [0, 0, 0.7],"
+        " rotation: [0, 180, 0], scale: 0.052}]}\n" +
+        std::string(capture) +
+        "time: {bins: 40, bin_width: 0.04, start: 0.9}\nground_truth: {enabled: false}\n";
+    expect_shortcuts_keep_the_mean(scene, 12, capture);
+    expect_shortcuts_keep_the_mean(scene, 12, "clusters, " + std::string(capture),
+                                   ", cluster_above: 0");
   }
 }
 

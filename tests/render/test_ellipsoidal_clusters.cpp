@@ -10,6 +10,7 @@
 #include "ellipsis/geometry/bvh.h"
 #include "ellipsis/render/ellipsoidal_connection.h"
 #include "ellipsis/render/renderer.h"
+#include "ellipsis/scene/closed_solids.h"
 #include "ellipsis/scene/scene.h"
 #include "render/transient_stats.h"
 
@@ -112,6 +113,42 @@ TEST(EllipsoidalClusters, AgreeWithTheOneLevelChoicePerBin) {
   for (int point : {0, 3}) {
     const test::BinStats a = replicate(two, 16, point), b = replicate(one, 16, point);
     expect_same_mean(a, b, "point " + std::to_string(point));
+  }
+}
+
+// Culling::BackFaces skips a whole cluster by its normal cone and box: only clusters all of whose
+// triangles have a focus behind their plane (checked triangle by triangle), and many of them on a
+// closed sphere (about half its clusters face away from a wall spot).
+TEST(EllipsoidalClusters, BackFacingClustersAreSkippedOnlyWhenAllTheirFacesAre) {
+  const Scene scene = build_scene(parse(sphere_scene(4, "samples: 1")));
+  const PathLengthBvh bvh = PathLengthBvh::from_mesh(scene.vertices, scene.faces);
+  const ConnectionMesh mesh(bvh, closed_solid_sides(scene));
+  EllipsoidalConnection conn(mesh);
+  const auto none = [](std::uint32_t) { return TriangleImportance{}; };
+  for (const auto& [f1, f2] : {std::pair{Vec3(0, 0, 0), Vec3(0, 0, 0)},
+                               std::pair{Vec3(-0.3, 0.3, 0), Vec3(0.3, -0.1, 0)}}) {
+    std::vector<std::uint32_t> all, kept;
+    for (std::size_t i = 0, n = conn.query_clusters(f1, f2, 0.0, 0.01, 0, 399, Culling::None, none);
+         i < n; ++i)
+      all.push_back(conn.cluster(i));
+    for (std::size_t i = 0,
+                     n = conn.query_clusters(f1, f2, 0.0, 0.01, 0, 399, Culling::BackFaces, none);
+         i < n; ++i)
+      kept.push_back(conn.cluster(i));
+    std::size_t skipped = 0;
+    for (const std::uint32_t c : all) {
+      if (std::find(kept.begin(), kept.end(), c) != kept.end()) continue;
+      ++skipped;
+      const ConnectionMesh::Cluster& cl = mesh.clusters[c];
+      for (std::uint32_t slot = cl.slot_begin; slot < cl.slot_end; ++slot) {
+        const Triangle& t = bvh.slot_triangle(slot);
+        const double h1 = mesh.slot_side[slot] * t.normal().dot(f1 - t.p0);
+        const double h2 = mesh.slot_side[slot] * t.normal().dot(f2 - t.p0);
+        EXPECT_TRUE(h1 < 0 || h2 < 0) << "cluster " << c << " slot " << slot;
+      }
+    }
+    EXPECT_EQ(kept.size() + skipped, all.size());
+    EXPECT_GT(skipped, all.size() / 4) << "of " << all.size();
   }
 }
 

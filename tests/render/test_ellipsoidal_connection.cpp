@@ -188,3 +188,57 @@ INSTANTIATE_TEST_SUITE_P(
 
 }  // namespace
 }  // namespace ellipsis
+
+namespace ellipsis {
+namespace {
+
+// Culling (ellipsoidal_connection.h): the query keeps exactly the triangles whose range meets
+// the window and that the rule keeps, checked triangle by triangle against a brute force with
+// the planes' sides computed here. Two tetrahedra: one closed (outward), one missing a face
+// (open: only the opaque rule applies to it).
+TEST(ConnectionCulling, QueryKeepsExactlyTheFacesTheRuleKeeps) {
+  std::vector<Vec3> v;
+  std::vector<std::array<std::uint32_t, 3>> f;
+  for (const double x : {-0.1, 0.15}) {
+    const std::uint32_t b = std::uint32_t(v.size());
+    for (const Vec3& p : {Vec3(0, 0, 0), Vec3(0.1, 0, 0), Vec3(0, 0.1, 0), Vec3(0, 0, 0.1)})
+      v.push_back(p + Vec3(x, 0.02, 0.5));
+    for (const auto& t : {std::array<std::uint32_t, 3>{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}})
+      f.push_back({b + t[0], b + t[1], b + t[2]});
+  }
+  f.pop_back();  // the second tetrahedron is open
+  const std::vector<std::int8_t> side{1, 1, 1, 1, 0, 0, 0};
+  const PathLengthBvh bvh = PathLengthBvh::from_mesh(v, f);
+  const ConnectionMesh mesh(bvh, side);
+  EllipsoidalConnection conn(mesh);
+  const double dt = 0.01;
+  int culled_back = 0, culled_opaque = 0;
+  for (const auto& [f1, f2] :
+       {std::pair{Vec3(0, 0, 0), Vec3(0, 0, 0)}, std::pair{Vec3(-0.4, 0.3, 0), Vec3(0.3, -0.2, 0)},
+        std::pair{Vec3(0.05, 0.3, 0.52), Vec3(0.05, 0.3, 0.52)}}) {
+    for (const Culling culling : {Culling::None, Culling::OppositeSides, Culling::BackFaces}) {
+      const std::size_t n = conn.query(f1, f2, 0.0, dt, 0, 400, culling);
+      std::vector<std::uint32_t> got;
+      for (std::size_t i = 0; i < n; ++i) got.push_back(conn.triangle(i));
+      std::sort(got.begin(), got.end());
+      std::vector<std::uint32_t> want;
+      for (std::uint32_t id = 0; id < f.size(); ++id) {
+        const Triangle t{v[f[id][0]], v[f[id][1]], v[f[id][2]]};
+        const double h1 = t.normal().dot(f1 - t.p0), h2 = t.normal().dot(f2 - t.p0);
+        const bool opaque = h1 * h2 > 0, front = h1 > 0 && h2 > 0;
+        bool keep = culling == Culling::None || opaque;
+        if (culling == Culling::BackFaces && side[id] != 0) keep = front;
+        if (culling == Culling::BackFaces && side[id] != 0 && opaque && !front) ++culled_back;
+        if (culling == Culling::OppositeSides && !opaque) ++culled_opaque;
+        if (keep && path_length_range(f1, f2, t).meets(0.0, 4.01)) want.push_back(id);
+      }
+      EXPECT_EQ(got, want) << int(culling);
+    }
+  }
+  // The foci were placed so that each rule has something to skip.
+  EXPECT_GT(culled_back, 0);
+  EXPECT_GT(culled_opaque, 0);
+}
+
+}  // namespace
+}  // namespace ellipsis

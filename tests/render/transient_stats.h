@@ -25,12 +25,15 @@ struct BinStats {
   std::vector<double> mean, se;
 };
 
-// Mean and standard error per bin of pair `point` over `seeds` independent renders.
+// Mean and standard error per bin of pair `point` over `seeds` independent renders, with the
+// sample counts of replicate_pairs (below) and for the same reason.
 inline BinStats replicate(RenderConfig c, int seeds, int point = 0) {
   const int bins = c.time.bins;
   std::vector<double> s1(bins, 0), s2(bins, 0);
+  const long long samples = c.render.samples;
   for (int r = 0; r < seeds; ++r) {
     c.render.seed = 1000 + r;
+    c.render.samples = samples + r % 4;
     const RenderResult res = render(c, {});
     const float* h = res.capture.H.data() + std::size_t(point) * bins;
     for (int k = 0; k < bins; ++k) {
@@ -117,17 +120,29 @@ inline double compare(const BinStats& got, const std::vector<double>& ref, const
 
 // Two independent estimators of the same bins agree: |z| < 5 per bin (bins where both have
 // zero spread must be equal) and a mean z^2 below 3 over the bins with spread.
-inline void expect_same_mean(const BinStats& a, const BinStats& b, const std::string& what) {
+// floor joins the standard errors as one more term, at least kRarePeakShare of the larger peak:
+// for bins one estimator reaches only through rare picks, which all its seeds can miss (zero
+// spread, zero mean; measured: 8e-10 against 0 at 2.4e-7 of the peak, a bunny's tail bin whose
+// few visible faces the path tracer and the two-level choice rarely pick).
+inline constexpr double kRarePeakShare = 1e-6;
+inline void expect_same_mean(const BinStats& a, const BinStats& b, const std::string& what,
+                             double floor = 0.0) {
   double chi2 = 0;
   int n = 0;
+  double peak = 0;
+  for (std::size_t k = 0; k < a.mean.size(); ++k)
+    peak = std::max({peak, std::abs(a.mean[k]), std::abs(b.mean[k])});
+  floor = std::max(floor, kRarePeakShare * peak);
   for (std::size_t k = 0; k < a.mean.size(); ++k) {
-    const double se = std::sqrt(a.se[k] * a.se[k] + b.se[k] * b.se[k]);
-    if (!(se > 0)) {
-      EXPECT_EQ(a.mean[k], b.mean[k]) << what << " bin " << k;
+    const double spread2 = a.se[k] * a.se[k] + b.se[k] * b.se[k];
+    const double se = std::sqrt(spread2 + floor * floor);
+    if (!(spread2 > 0) && (a.mean[k] == b.mean[k] || !(se > 0))) {
+      EXPECT_EQ(a.mean[k], b.mean[k]) << what << " bin " << k;  // no spread: exactly equal
       continue;
     }
     const double z = (a.mean[k] - b.mean[k]) / se;
     EXPECT_LT(std::abs(z), 5.0) << what << " bin " << k << ": " << a.mean[k] << " vs " << b.mean[k];
+    if (!(spread2 > 0)) continue;  // the mean z^2 is over the bins with spread
     chi2 += z * z;
     ++n;
   }

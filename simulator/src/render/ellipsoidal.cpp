@@ -19,8 +19,8 @@
 //     of W the visibility guide expects unoccluded: a bin whose samples are partly occluded
 //     has a relative variance of about (1 - v) / v from visibility alone (Neyman allocation:
 //     n_k proportional to sigma_k minimises the sum of the bins' variances). On the bunny at
-//     8 samples: the same rel L2 as proportional, a 99.9th-percentile bin error 1.4 x lower
-//     (docs/rendering.md, "Sample allocation");
+//     8 samples: the same rel L2 as proportional, a 99.9th-percentile bin error 3 % lower
+//     (1.4 x before back faces were skipped; docs/rendering.md, "Sample allocation");
 //   - clusters (render.cluster_above): on large meshes a cluster of triangles is chosen first, by
 //     its representative triangle's importance (its cosines at the cluster's normal cone) for its
 //     whole area, and its triangles are set up when a sample first picks it
@@ -37,6 +37,10 @@
 // face's outward normal faces it (the segment then stays in the open half-space in front of that
 // face, which the convex object does not enter; otherwise it enters the object right at x).
 // Otherwise one Embree occlusion ray per leg, and one in all where l = s (the legs coincide).
+// Back faces of solids (exact as well, the same switch): a face of a closed, consistently
+// oriented component (scene/closed_solids.h) is occluded from every wall spot behind its plane,
+// so the connection's query skips it for the pair (Culling::BackFaces) before its exact range:
+// about half of a closed mesh's triangles, whose setup and samples (always occluded) are saved.
 #include <tbb/enumerable_thread_specific.h>
 
 #include <algorithm>
@@ -51,6 +55,7 @@
 #include "ellipsis/render/interreflection.h"
 #include "ellipsis/render/throughput.h"
 #include "ellipsis/render/visibility_guide.h"
+#include "ellipsis/scene/closed_solids.h"
 #include "ellipsis/scene/embree_scene.h"
 #include "ellipsis/scene/scene.h"
 
@@ -105,7 +110,7 @@ class EllipsoidalEstimator final : public Estimator {
         m_rays(rays),
         m_geometry(g),
         m_bvh(PathLengthBvh::from_mesh(scene.vertices, scene.faces)),
-        m_mesh(m_bvh),
+        m_mesh(m_bvh, back_face_sides(scene, config)),
         m_scratch([this] { return Scratch(m_mesh); }) {
     const std::size_t n = scene.triangle_count();
     m_normal.reserve(n);
@@ -133,6 +138,13 @@ class EllipsoidalEstimator final : public Estimator {
   }
 
   const char* name() const override { return "ellipsoidal"; }
+
+  // The closed solids' sides for Culling::BackFaces where its premises hold (occlusion is
+  // simulated, shortcuts are on); empty (no face culled) otherwise.
+  static std::vector<std::int8_t> back_face_sides(const Scene& scene, const RenderConfig& config) {
+    if (!config.render.visibility || !ellipsoidal_options(config).visibility_shortcuts) return {};
+    return closed_solid_sides(scene);
+  }
 
   void render_block(const PairBlock& block, long long samples, const RandomStreams& streams,
                     double* rows) const override {
@@ -297,17 +309,19 @@ class EllipsoidalEstimator final : public Estimator {
   void build_choice(EllipsoidalConnection& conn, const WallSpot& l, const WallSpot& s, double t0,
                     double dt, int k0, int k1, const ImportanceOf& importance_of,
                     const ClusterImportanceOf& cluster_importance_of) const {
-    // The opaque rule holds for the whole plane: l and s on opposite sides, no contribution
-    // (about half a closed mesh). Tested in the query, before the exact range: the candidates
-    // and their order are the same as when such triangles got importance 0.
+    // The opaque rule holds for the whole plane: l and s on opposite sides, no contribution;
+    // neither has a closed solid's face with l or s behind it (the back-face rule above; its
+    // sides are all 0 where it is off). Tested in the query, before the exact range: the
+    // candidates and their order are the same as when such triangles got importance 0.
     if (m_clustered) {
-      const std::size_t nc = conn.query_clusters(l.p, s.p, t0, dt, k0, k1, true, importance_of);
+      const std::size_t nc =
+          conn.query_clusters(l.p, s.p, t0, dt, k0, k1, Culling::BackFaces, importance_of);
       for (std::size_t i = 0; i < nc; ++i) {
         const TriangleImportance r = cluster_importance_of(conn.cluster(i));
         conn.set_importance(i, r.importance, true, r.visible_share);
       }
     } else {
-      const std::size_t nt = conn.query(l.p, s.p, t0, dt, k0, k1, /*same_side_only=*/true);
+      const std::size_t nt = conn.query(l.p, s.p, t0, dt, k0, k1, Culling::BackFaces);
       for (std::size_t i = 0; i < nt; ++i) {
         const TriangleImportance r = importance_of(conn.triangle(i));
         conn.set_importance(i, r.importance, r.fine_model, r.visible_share);

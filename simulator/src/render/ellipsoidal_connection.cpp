@@ -59,7 +59,8 @@ double distance_deficit(double l2, double ra, double rb) {
 
 }  // namespace
 
-ConnectionMesh::ConnectionMesh(const PathLengthBvh& b) : bvh(b) {
+ConnectionMesh::ConnectionMesh(const PathLengthBvh& b, const std::vector<std::int8_t>& solid_side)
+    : bvh(b) {
   const std::size_t n = bvh.size();
   area.reserve(n);
   diameter.reserve(n);
@@ -74,7 +75,15 @@ ConnectionMesh::ConnectionMesh(const PathLengthBvh& b) : bvh(b) {
   slot_normal.reserve(n);
   for (std::size_t s = 0; s < n; ++s)
     slot_normal.push_back(bvh.slot_triangle(std::uint32_t(s)).normal());
+  slot_side.assign(n, 0);
+  if (!solid_side.empty())
+    for (std::size_t s = 0; s < n; ++s) slot_side[s] = solid_side.at(bvh.order()[s]);
   clusters = cut_clusters(bvh, area, slot_normal);
+  for (Cluster& c : clusters) {
+    c.side = c.slot_begin < c.slot_end ? slot_side[c.slot_begin] : 0;
+    for (std::uint32_t s = c.slot_begin; s < c.slot_end; ++s)
+      if (slot_side[s] != c.side) c.side = 0;
+  }
 }
 
 // The "tent" model of how a small triangle's area is distributed over path length: for a
@@ -107,11 +116,17 @@ double EllipsoidalConnection::Tent::inverse(double u) const {
 EllipsoidalConnection::EllipsoidalConnection(const ConnectionMesh& mesh)
     : m_mesh(mesh), m_query(mesh.bvh) {}
 
-// The opaque rule: f1 and f2 strictly on one side of the plane of the triangle in `slot`.
-bool EllipsoidalConnection::foci_on_one_side(std::uint32_t slot) const {
+// Culling (ellipsoidal_connection.h) of the triangle in `slot` for the current foci: the opaque
+// rule, f1 and f2 not strictly on one side of its plane; with BackFaces on a closed solid's face,
+// either focus not strictly on its outer side.
+bool EllipsoidalConnection::culled(std::uint32_t slot) const {
+  if (m_culling == Culling::None) return false;
   const Vec3& n = m_mesh.slot_normal[slot];
   const Vec3& p0 = m_mesh.bvh.slot_triangle(slot).p0;
-  return n.dot(m_foci.f1 - p0) * n.dot(m_foci.f2 - p0) > 0.0;
+  const double h1 = n.dot(m_foci.f1 - p0), h2 = n.dot(m_foci.f2 - p0);
+  const int side = m_culling == Culling::BackFaces ? m_mesh.slot_side[slot] : 0;
+  if (side == 0) return !(h1 * h2 > 0.0);
+  return !(side * h1 > 0.0 && side * h2 > 0.0);
 }
 
 void EllipsoidalConnection::begin_window(const Vec3& f1, const Vec3& f2, double t0, double dt,
@@ -131,13 +146,14 @@ void EllipsoidalConnection::begin_window(const Vec3& f1, const Vec3& f2, double 
 }
 
 std::size_t EllipsoidalConnection::query(const Vec3& f1, const Vec3& f2, double t0, double dt,
-                                         int k0, int k1, bool same_side_only) {
+                                         int k0, int k1, Culling culling) {
   begin_window(f1, f2, t0, dt, k0, k1);
+  m_culling = culling;
   if (k0 > k1) return 0;
   const double tau0 = std::max(0.0, t0 + k0 * dt), tau1 = t0 + (k1 + 1) * dt;
-  if (same_side_only) {
+  if (culling != Culling::None) {
     m_query.query_slots(tau0, tau1, &m_ids, &m_ranges,
-                        [&](std::uint32_t slot) { return foci_on_one_side(slot); });
+                        [&](std::uint32_t slot) { return !culled(slot); });
   } else {
     m_query.query_slots(tau0, tau1, &m_ids, &m_ranges, [](std::uint32_t) { return true; });
   }

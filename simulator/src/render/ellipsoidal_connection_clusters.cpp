@@ -102,11 +102,11 @@ std::vector<ConnectionMesh::Cluster> cut_clusters(const PathLengthBvh& bvh,
 }
 
 std::size_t EllipsoidalConnection::query_clusters(
-    const Vec3& f1, const Vec3& f2, double t0, double dt, int k0, int k1, bool same_side_only,
+    const Vec3& f1, const Vec3& f2, double t0, double dt, int k0, int k1, Culling culling,
     std::function<TriangleImportance(std::uint32_t)> triangle_importance) {
   begin_window(f1, f2, t0, dt, k0, k1);
   m_clustered = true;
-  m_same_side_only = same_side_only;
+  m_culling = culling;
   m_triangle_importance = std::move(triangle_importance);
   m_cluster_ids.clear();
   m_cluster_ranges.clear();
@@ -123,7 +123,7 @@ std::size_t EllipsoidalConnection::query_clusters(
     PathLengthRange r = path_length_bounds_fast(f1, f2, m_mesh.clusters[c].box);
     r.min -= m_query.margin();
     r.max += m_query.margin();
-    if (!r.meets(lo, hi)) continue;
+    if (!r.meets(lo, hi) || cluster_culled(m_mesh.clusters[c])) continue;
     m_cluster_ids.push_back(c);
     m_cluster_ranges.push_back(r);
     ClusterState st;
@@ -142,6 +142,27 @@ std::size_t EllipsoidalConnection::query_clusters(
   m_cluster_importance.assign(m_cluster_ids.size(), 0.0);
   m_cluster_inv_share.assign(m_cluster_ids.size(), 1.0);
   return m_cluster_ids.size();
+}
+
+// Culling::BackFaces for a whole cluster of a solid's faces: skipped when a focus f is behind
+// every one of its triangles' planes, which holds when, with a the cone's outward axis and theta
+// its half-angle (< 90 degrees), a . (f - p) < -sin(theta) |f - p| for every point p of its box:
+// then the angle between a and f - p exceeds 90 degrees + theta, so every normal within theta
+// of a has n . (f - p) < 0, at every vertex. Tested with the largest a . (f - p) and the largest
+// |f - p| over the box (sufficient). Only clusters all of whose triangles culled() would skip.
+bool EllipsoidalConnection::cluster_culled(const ConnectionMesh::Cluster& cl) const {
+  if (m_culling != Culling::BackFaces || cl.side == 0 || !(cl.cone_cos > 0.0)) return false;
+  const Vec3 a = double(cl.side) * cl.normal;
+  const auto behind = [&](const Vec3& f) {
+    double top = a.dot(f), far2 = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      top -= std::min(a[i] * cl.box.lo[i], a[i] * cl.box.hi[i]);
+      far2 += std::max((f[i] - cl.box.lo[i]) * (f[i] - cl.box.lo[i]),
+                       (f[i] - cl.box.hi[i]) * (f[i] - cl.box.hi[i]));
+    }
+    return top < -cl.cone_sin * std::sqrt(far2);
+  };
+  return behind(m_foci.f1) || (!(m_foci.f1 == m_foci.f2) && behind(m_foci.f2));
 }
 
 void EllipsoidalConnection::set_cluster_importance(std::size_t i, double importance,
@@ -197,7 +218,7 @@ void EllipsoidalConnection::open_cluster(std::size_t c) {
   const double hi = m_t0 + (m_k1 + 1) * m_dt + m_query.margin();
   const std::uint32_t first = std::uint32_t(m_ids.size());
   for (std::uint32_t slot = cl.slot_begin; slot < cl.slot_end; ++slot) {
-    if (m_same_side_only && !foci_on_one_side(slot)) continue;
+    if (culled(slot)) continue;
     const std::uint32_t id = m_mesh.bvh.order()[slot];
     const PathLengthRange r = m_query.triangle_range(id);
     if (!r.meets(lo, hi)) continue;

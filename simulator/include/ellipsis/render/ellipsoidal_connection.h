@@ -63,12 +63,17 @@ struct ConnectionMesh {
     // and sine of the half-angle holding every normal (cone_cos = -1: all directions).
     Vec3 normal = Vec3::UnitZ();
     double cone_cos = 1, cone_sin = 0;
+    std::int8_t side = 0;  // its triangles' common slot_side (0: mixed, or not a solid's)
   };
-  explicit ConnectionMesh(const PathLengthBvh& bvh);
+  // solid_side: per original id, +1 / -1 where the triangle bounds a closed solid with its
+  // normal pointing out of / into it, 0 elsewhere (scene/closed_solids.h); empty: all 0.
+  explicit ConnectionMesh(const PathLengthBvh& bvh,
+                          const std::vector<std::int8_t>& solid_side = {});
   const PathLengthBvh& bvh;
   std::vector<double> area, diameter;
   std::vector<std::array<double, 3>> edge_length2;  // |p1-p0|^2, |p2-p1|^2, |p0-p2|^2
   std::vector<Vec3> slot_normal;                    // unit normals in the BVH's leaf order
+  std::vector<std::int8_t> slot_side;               // solid_side in leaf order
   std::vector<Cluster> clusters;                    // a cut of the BVH, in leaf order
 };
 
@@ -93,6 +98,17 @@ struct ConnectionSample {
   double inv_pdf = 0.0;        // area per sample: g(x) * inv_pdf estimates the bin's integral
 };
 
+// Which triangles a query skips before their exact range, because they carry no path
+// f1 -> x -> f2 at all:
+//   None: none;
+//   OppositeSides: those with f1 and f2 not strictly on one side of their plane (the opaque
+//     rule of docs/conventions.md);
+//   BackFaces: those too, and on a closed solid's face (ConnectionMesh::slot_side) those with a
+//     focus not strictly on its outer side: x is then occluded from that focus
+//     (scene/closed_solids.h). Only for foci outside every closed solid (wall spots), and only
+//     where visibility is on.
+enum class Culling { None, OppositeSides, BackFaces };
+
 class EllipsoidalConnection {
  public:
   explicit EllipsoidalConnection(const ConnectionMesh& mesh);
@@ -100,11 +116,9 @@ class EllipsoidalConnection {
   // Step 1: binds the foci and the bins k0..k1 of width dt, bin k = [t0 + k dt, t0 + (k+1) dt)
   // clipped at tau >= 0. Returns the number of triangles that can reach the window; the caller
   // then sets each one's importance (default 0: never chosen).
-  // With same_side_only, only the triangles with f1 and f2 strictly on one side of their plane
-  // are considered (tested before their exact range): under the opaque rule the others carry
-  // no path f1 -> x -> f2 at all.
+  // `culling` skips the triangles that carry no path (Culling).
   std::size_t query(const Vec3& f1, const Vec3& f2, double t0, double dt, int k0, int k1,
-                    bool same_side_only = false);
+                    Culling culling = Culling::None);
   std::uint32_t triangle(std::size_t i) const { return m_ids[i]; }
   const PathLengthRange& range(std::size_t i) const { return m_ranges[i]; }
   // importance >= 0 (0: the triangle cannot contribute, e.g. the opaque rule); fine_model false
@@ -118,7 +132,7 @@ class EllipsoidalConnection {
   // come from `triangle_importance` when a sample first picks them. Then set_importance(i, ...)
   // sets cluster i's importance (fine_model is ignored), and build() makes the cluster choices.
   std::size_t query_clusters(const Vec3& f1, const Vec3& f2, double t0, double dt, int k0, int k1,
-                             bool same_side_only,
+                             Culling culling,
                              std::function<TriangleImportance(std::uint32_t)> triangle_importance);
   // Cluster i of the last query_clusters: its index in ConnectionMesh::clusters.
   std::uint32_t cluster(std::size_t i) const { return m_cluster_ids[i]; }
@@ -194,7 +208,8 @@ class EllipsoidalConnection {
                           const std::array<double, 3>& r2) const;
   void set_triangle_importance(std::size_t i, double importance, bool fine_model,
                                double visible_share);
-  bool foci_on_one_side(std::uint32_t slot) const;
+  bool culled(std::uint32_t slot) const;
+  bool cluster_culled(const ConnectionMesh::Cluster& cl) const;
   std::uint32_t pick(std::uint32_t c0, std::uint32_t c1, double u) const;
   struct ClusterState {
     std::int32_t bins = -1;  // once open: its per-bin offsets in m_open_bins (k_first..k_last+1)
@@ -240,7 +255,8 @@ class EllipsoidalConnection {
   std::vector<double> m_rates;  // the measured-rate nodes of the candidates picked so far
   // Two-level state (query_clusters): the candidate clusters, their range and state, the
   // callback, and the opened clusters' per-bin offsets into m_cands (after the cluster choices).
-  bool m_clustered = false, m_same_side_only = false;
+  bool m_clustered = false;
+  Culling m_culling = Culling::None;
   std::function<TriangleImportance(std::uint32_t)> m_triangle_importance;
   std::vector<std::uint32_t> m_cluster_ids;
   std::vector<PathLengthRange> m_cluster_ranges;
