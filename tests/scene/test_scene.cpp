@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <numbers>
+#include <random>
 
 #include "ellipsis/scene/embree_scene.h"
 #include "ellipsis/scene/mesh_loader.h"
@@ -227,6 +228,42 @@ TEST(Embree, IntersectAndVisibility) {
   EXPECT_TRUE(rays.visible(Vec3(0.3, 0, 0), Vec3(0.3, 0, 1)));
   // End points on surfaces do not occlude themselves.
   EXPECT_TRUE(rays.visible(Vec3(0.05, 0.05, 0.5), Vec3(0.4, 0.4, 1.0)));
+}
+
+TEST(Embree, StreamVisibilityIsTheSingleRays) {
+  // visible_from traces the rays of visible() as one coherent stream: the same answer for each,
+  // on the bunny from a wall spot (points on its surface, about half of them hidden, and points
+  // in the space around it), the coincident point included; and all visible without geometry.
+  auto doc = ConfigDocument::load_string(
+      "scene: {objects: [{shape: mesh, mesh: configs/meshes/bunny.obj, position: [0, 0, 0.7],"
+      " scale: 0.052}]}",
+      "scene.yaml");
+  doc->set_base_dir(ELLIPSIS_SOURCE_DIR);
+  const Scene s = build_scene(parse_render_config(ConfigNode::root(doc)));
+  const EmbreeScene rays(s);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Vec3 from(0.1, -0.05, 0.0);
+  std::vector<Vec3> to{from};
+  for (int i = 0; i < 3000; ++i) {
+    const Triangle t = s.triangle(rng() % s.triangle_count());
+    const double a = u(rng), b = u(rng) * (1.0 - a);
+    to.push_back(t.p0 + a * (t.p1 - t.p0) + b * (t.p2 - t.p0));
+    to.push_back(s.lo + Vec3(u(rng), u(rng), u(rng)).cwiseProduct(s.hi - s.lo));
+  }
+  std::vector<std::uint8_t> got(to.size());
+  rays.visible_from(from, to.data(), to.size(), got.data());
+  std::size_t hidden = 0;
+  for (std::size_t i = 0; i < to.size(); ++i) {
+    EXPECT_EQ(bool(got[i]), rays.visible(from, to[i])) << i;
+    hidden += got[i] == 0;
+  }
+  EXPECT_GT(hidden, to.size() / 5);
+  EXPECT_LT(hidden, to.size() * 4 / 5);
+  const EmbreeScene none(Scene{});
+  std::vector<std::uint8_t> all(to.size(), 0);
+  none.visible_from(from, to.data(), to.size(), all.data());
+  EXPECT_EQ(std::count(all.begin(), all.end(), 1), std::ptrdiff_t(to.size()));
 }
 
 }  // namespace

@@ -3,7 +3,9 @@
 #include <embree3/rtcore.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <limits>
+#include <vector>
 
 #include "ellipsis/core/error.h"
 
@@ -25,10 +27,12 @@ EmbreeScene::EmbreeScene(const Scene& scene) : m_impl(std::make_unique<Impl>()) 
   rtcSetSceneBuildQuality(m_impl->scene, RTC_BUILD_QUALITY_HIGH);
   if (scene.triangle_count() > 0) {
     RTCGeometry geom = rtcNewGeometry(m_impl->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), scene.vertices.size()));
-    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), scene.faces.size()));
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                          scene.vertices.size()));
+    auto* idx = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(unsigned), scene.faces.size()));
     if (!v || !idx) throw RuntimeError("Embree: cannot allocate geometry buffers");
     for (std::size_t i = 0; i < scene.vertices.size(); ++i)
       for (int k = 0; k < 3; ++k) v[3 * i + k] = float(scene.vertices[i][k]);
@@ -75,27 +79,62 @@ RayHit EmbreeScene::intersect(const Vec3& origin, const Vec3& dir, double tnear,
   return out;
 }
 
-bool EmbreeScene::visible(const Vec3& from, const Vec3& to) const {
-  if (m_impl->empty) return true;
+namespace {
+
+// The occlusion ray of visible(from, to); false when the points coincide (nothing to trace).
+bool occlusion_ray(const Vec3& from, const Vec3& to, RTCRay* ray) {
   const Vec3 d = to - from;
   const double len = d.norm();
-  if (!(len > 0)) return true;
+  if (!(len > 0)) return false;
   const Vec3 dir = d / len;
+  *ray = RTCRay{};
+  ray->org_x = float(from.x());
+  ray->org_y = float(from.y());
+  ray->org_z = float(from.z());
+  ray->dir_x = float(dir.x());
+  ray->dir_y = float(dir.y());
+  ray->dir_z = float(dir.z());
+  ray->tnear = float(1e-5 * len);
+  ray->tfar = float((1.0 - 1e-5) * len);
+  ray->mask = 0xFFFFFFFFu;
+  ray->flags = 0;
+  return true;
+}
+
+}  // namespace
+
+bool EmbreeScene::visible(const Vec3& from, const Vec3& to) const {
+  if (m_impl->empty) return true;
+  RTCRay ray;
+  if (!occlusion_ray(from, to, &ray)) return true;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRay ray{};
-  ray.org_x = float(from.x());
-  ray.org_y = float(from.y());
-  ray.org_z = float(from.z());
-  ray.dir_x = float(dir.x());
-  ray.dir_y = float(dir.y());
-  ray.dir_z = float(dir.z());
-  ray.tnear = float(1e-5 * len);
-  ray.tfar = float((1.0 - 1e-5) * len);
-  ray.mask = 0xFFFFFFFFu;
-  ray.flags = 0;
   rtcOccluded1(m_impl->scene, &context, &ray);
   return ray.tfar >= 0.0f;  // Embree sets tfar = -inf when occluded
+}
+
+void EmbreeScene::visible_from(const Vec3& from, const Vec3* to, std::size_t n,
+                               std::uint8_t* out) const {
+  if (m_impl->empty) {
+    std::fill(out, out + n, std::uint8_t(1));
+    return;
+  }
+  // Per thread, reused (RTCRay is 16-byte aligned, as the stream requires). A coincident pair
+  // becomes an inactive ray (tnear > tfar) that Embree leaves alone: visible, as in visible().
+  thread_local std::vector<RTCRay> rays;
+  rays.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!occlusion_ray(from, to[i], &rays[i])) {
+      rays[i] = RTCRay{};
+      rays[i].tnear = 1.0f;
+      rays[i].tfar = 0.0f;
+    }
+  }
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcOccluded1M(m_impl->scene, &context, rays.data(), unsigned(n), sizeof(RTCRay));
+  for (std::size_t i = 0; i < n; ++i) out[i] = rays[i].tfar >= 0.0f ? 1 : 0;
 }
 
 }  // namespace ellipsis

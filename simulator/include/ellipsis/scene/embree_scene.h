@@ -32,6 +32,9 @@ class EmbreeScene {
   // excluded by a relative margin (1e-5 of the distance, ~100x float rounding at the
   // scene's scale), so a point on a triangle is visible from outside it.
   bool visible(const Vec3& from, const Vec3& to) const;
+  // visible(from, to[i]) for i < n into out[i] (1 or 0), traced as one coherent stream (Embree's
+  // packet traversal for rays that share an origin): the same rays as visible(), bit for bit.
+  void visible_from(const Vec3& from, const Vec3* to, std::size_t n, std::uint8_t* out) const;
 
  private:
   struct Impl;
