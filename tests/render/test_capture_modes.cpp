@@ -148,7 +148,10 @@ TEST(CaptureModes, ExhaustiveEntriesAgainstQuadrature) {
   const Window w = window_of(poly, pairs, 100);
   const RenderConfig c = parse(
       config(quad(pos, rot, 0.35, 0.3, 0.8), capture, w, "{method: ellipsoidal, samples: 32}"));
-  const std::vector<BinStats> got = replicate_pairs(c, 20);
+  // 40 seeds: with 20, a tail bin came out 1.9 % low at z = 11 (its rare picks all missed; the
+  // tent underweights a triangle where its section is born), and 200 seeds agree with the
+  // quadrature there.
+  const std::vector<BinStats> got = replicate_pairs(c, 40);
   ASSERT_EQ(got.size(), 8u);
   for (std::size_t p = 0; p < 8; ++p) {
     const auto ref = test::PairPatchReference{1.0, 0.8, 4096}.bins(pairs[p].first, pairs[p].second,

@@ -167,7 +167,8 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideKeepTheMean) {
       low_res_bunny(6, "method: ellipsoidal, samples: 16, allocation: uniform, guide_rays: 0"),
       ELLIPSIS_SOURCE_DIR);
   for (int point : {0, 7, 21}) {  // (0, 0) an anchor; (1, 1) and (3, 3) interpolated
-    const BinStats a = replicate(guided, 12, point), b = replicate(plain, 12, point);
+    // 24 seeds: with 12, a tail bin at 2e-4 of the peak reached z = 5.1 (rare picks again).
+    const BinStats a = replicate(guided, 24, point), b = replicate(plain, 24, point);
     expect_same_mean(a, b, "point " + std::to_string(point));
   }
   // pair_allocation moves samples between scan points: a corner point (fewer than `samples`
@@ -213,20 +214,22 @@ SeedPairError seed_pair_error(const RenderConfig& base) {
 
 TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   // Seed-pair errors of the whole capture, with and without each strategy, at equal samples,
-  // 16 x 16 scan, 5 mm bins. Measured (rel L2, tail; sampler revision 10): plain 3.19 % / 0.211,
+  // 16 x 16 scan, 5 mm bins. Measured (rel L2, tail; sampler revision 11): plain 3.19 % / 0.211,
   // guide 3.22 % / 0.202, proportional 1.49 % / 0.458, guide + proportional 1.39 % / 0.366, guide
-  // + deviation (the default) 1.40 % / 0.361. Since closed solids' back faces are skipped (the
+  // + deviation (the default) 1.49 % / 0.322. Since closed solids' back faces are skipped (the
   // guide had mostly found those hidden), the guide is left with one part hiding another: at
   // uniform allocation it no longer gains (revision 9: 4.9 % -> 3.3 %), with an allocation 7 %
-  // and a 20 % lighter tail; deviation's tail is now proportional's (revision 9: 45 % against
-  // 72 %). docs/rendering.md "Sample allocation" has the full-size numbers.
+  // and a 20 % lighter tail. Deviation, whose samples go as the estimated deviation to the power
+  // 0.85, trades 7 % of rel L2 for a 12 % lighter tail here (on
+  // the full-size bunny 2 % at 8 samples, none at 16, for 20 %). docs/rendering.md "Sample allocation"
+  // has the full-size numbers.
   auto config = [](const std::string& keys) {
     return parse(low_res_bunny(16, "method: ellipsoidal, samples: 8" + keys, 320),
                  ELLIPSIS_SOURCE_DIR);
   };
   const SeedPairError plain = seed_pair_error(config(", allocation: uniform, guide_rays: 0"));
   const SeedPairError guide = seed_pair_error(config(", allocation: uniform"));
-  const SeedPairError prop = seed_pair_error(config(", guide_rays: 0"));
+  const SeedPairError prop = seed_pair_error(config(", allocation: proportional, guide_rays: 0"));
   const SeedPairError both_prop = seed_pair_error(config(", allocation: proportional"));
   const SeedPairError both = seed_pair_error(config(""));
   std::printf(
@@ -239,9 +242,9 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   EXPECT_LT(both_prop.rel_l2, prop.rel_l2);
   EXPECT_LT(both_prop.p999, 0.9 * prop.p999);
   EXPECT_LT(both.rel_l2, 0.6 * plain.rel_l2);
-  // The deviation allocation: no worse than proportional in either figure.
-  EXPECT_LT(both.p999, 1.05 * both_prop.p999);
-  EXPECT_LT(both.rel_l2, 1.05 * both_prop.rel_l2);
+  // The deviation allocation: a lighter tail for a few percent of rel L2.
+  EXPECT_LT(both.p999, 0.92 * both_prop.p999);
+  EXPECT_LT(both.rel_l2, 1.1 * both_prop.rel_l2);
 }
 
 TEST(Ellipsoidal, AllocationAndVisibilityGuideAcrossScanPointsLowerTheError) {

@@ -18,9 +18,9 @@
 //     each bin's standard deviation, W sqrt((1 - v) / v + kSampleRelVariance), with v the share
 //     of W the visibility guide expects unoccluded: a bin whose samples are partly occluded
 //     has a relative variance of about (1 - v) / v from visibility alone (Neyman allocation:
-//     n_k proportional to sigma_k minimises the sum of the bins' variances). On the bunny at
-//     8 samples: the same rel L2 as proportional, a 99.9th-percentile bin error 3 % lower
-//     (1.4 x before back faces were skipped; docs/rendering.md, "Sample allocation");
+//     n_k proportional to sigma_k minimises the sum of the bins' variances), raised to
+//     kTailExponent < 1, which moves samples from the brightest bins to the dim ones whose
+//     relative errors make the speckle (docs/rendering.md, "Sample allocation");
 //   - clusters (render.cluster_above): on large meshes a cluster of triangles is chosen first, by
 //     its representative triangle's importance (its cosines at the cluster's normal cone) for its
 //     whole area, and its triangles are set up when a sample first picks it
@@ -73,6 +73,15 @@ enum class VisibilityMode { None, Rays, Coplanar, ConvexFacing };
 constexpr double kSampleRelVariance = 0.3;
 // v is floored there: a bin the guide thinks all but hidden gets at most ~30 x its share.
 constexpr double kMinVisibleShare = 1e-3;
+// The deviation allocation's samples go as sigma^kTailExponent: the exponent 1 (Neyman) is
+// best for the capture's rel L2, and leaves a pair's dim bins (1-5 % of its peak) at ~7 % error
+// where its bright ones are at 1 %. On the bunny (2 seeds against the reference, sampler
+// revision 10's weights), rel L2 / 99.9th-percentile bin / worst bin at 8 and 16 samples:
+// exponent 1: 1.24 / 30 / 141 % and 0.80 / 18 / 230 %; 0.85: 1.26 / 24 / 105 % and
+// 0.79 / 15 / 39 %; 0.75: 1.30 / 21 / 106 % and 0.81 / 13 / 117 %; 2 % more time at 0.85. On a
+// single pair whose signal is one bright patch (CaptureModesHardCases "tip", 24 seeds) 0.85
+// costs 12 % of rel L2, 0.75 35 %.
+constexpr double kTailExponent = 0.85;
 
 // render.pair_allocation: a pair's samples per bin stay within these shares of render.samples
 // (a pair whose guess is far off still gets a fair share), and the reference is the mean over
@@ -366,7 +375,7 @@ class EllipsoidalEstimator final : public Estimator {
     const double w = conn.bin_weight(k);
     if (m_allocation != EllipsoidalOptions::Allocation::Deviation || !(w > 0.0)) return w;
     const double v = std::max(conn.bin_visible_share(k), kMinVisibleShare);
-    return w * std::sqrt((1.0 - v) / v + kSampleRelVariance);
+    return std::pow(w * std::sqrt((1.0 - v) / v + kSampleRelVariance), kTailExponent);
   }
 
   // Bin k's n samples, their f x inv_pdf summed into sc.bin_sum in sample order: at once where
