@@ -1,6 +1,8 @@
 // Closed, consistently oriented components of a scene's objects (scene/closed_solids.h).
 #include "ellipsis/scene/closed_solids.h"
 
+#include <tbb/parallel_sort.h>
+
 #include <algorithm>
 #include <numeric>
 #include <tuple>
@@ -17,7 +19,8 @@ std::vector<std::uint32_t> welded_vertices(const std::vector<Vec3>& vertices) {
   const auto key = [&](std::uint32_t v) {
     return std::make_tuple(vertices[v].x(), vertices[v].y(), vertices[v].z());
   };
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+  // A total order (ties broken by index): the same result on any thread count.
+  tbb::parallel_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
     return key(a) < key(b) || (key(a) == key(b) && a < b);
   });
   std::vector<std::uint32_t> weld(vertices.size());
@@ -64,7 +67,8 @@ std::vector<std::int8_t> closed_solid_sides(const Scene& scene) {
       uses.push_back({scene.object[f], std::min(a, b), std::max(a, b), a < b, std::uint32_t(f)});
     }
   }
-  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
+  // A total order again (the face breaks ties).
+  tbb::parallel_sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
     return std::make_tuple(x.object, x.lo, x.hi, x.forward, x.face) <
            std::make_tuple(y.object, y.lo, y.hi, y.forward, y.face);
   });
