@@ -1,6 +1,7 @@
 # Bench: the built-in default scene (configs/default.yaml: the Stanford bunny, 64x64 scan, 512
-# bins of 5 mm), with a bench ladder. Heavy: the reference is 2 x 128 ellipsoidal samples per bin
-# over 2M (point, bin) pairs (about a minute on 2 cores), its own error about 0.3 %.
+# bins of 5 mm), with a bench ladder. Heavy: the reference is 2 x 512 ellipsoidal samples per bin
+# over 2M (point, bin) pairs (about two minutes on 2 cores), its own error about 0.07 %: the
+# protocol of the firefly figures (p99.9 and worst bin against a 2 x 512-sample reference).
 # Run: ellipsis bench bench/bunny.yaml -o out/bench/bunny
 scene:
   objects:
@@ -23,4 +24,4 @@ bench:
   ladder:
     pathtrace: [1024, 4096, 16384, 65536]
     ellipsoidal: [2, 4, 8, 16, 32, 64]
-  reference: {method: ellipsoidal, samples: 256}
+  reference: {method: ellipsoidal, samples: 1024}
