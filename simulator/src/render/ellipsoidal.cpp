@@ -37,8 +37,7 @@
 // face's outward normal faces it (the segment then stays in the open half-space in front of that
 // face, which the convex object does not enter; otherwise it enters the object right at x).
 // Otherwise one Embree occlusion ray per leg, and one in all where l = s (the legs coincide),
-// traced per pair in coherent streams of up to kVisibilityBatch samples (all from one wall spot:
-// Embree's packet traversal; 16 % less time than one ray at a time at 64 samples on the bunny).
+// traced per pair in coherent streams (render/visibility_batch.h).
 // Back faces of solids (exact as well, the same switch): a face of a closed, consistently
 // oriented component (scene/closed_solids.h) is occluded from every wall spot behind its plane,
 // so the connection's query skips it for the pair (Culling::BackFaces) before its exact range:
@@ -56,6 +55,7 @@
 #include "ellipsis/render/estimator.h"
 #include "ellipsis/render/interreflection.h"
 #include "ellipsis/render/throughput.h"
+#include "ellipsis/render/visibility_batch.h"
 #include "ellipsis/render/visibility_guide.h"
 #include "ellipsis/scene/closed_solids.h"
 #include "ellipsis/scene/embree_scene.h"
@@ -94,29 +94,14 @@ constexpr std::size_t kPairProbeShare = 16, kMinPairProbes = 8, kMaxPairProbes =
 // plain uniform numbers, so the per-thread memory stays bounded).
 constexpr long long kMaxArcStrata = 1 << 14;
 
-// Samples whose occlusion rays are traced together (EmbreeScene::visible_from: rays from one
-// wall spot, coherent, traced as packets), at most this many at a time.
-constexpr std::size_t kVisibilityBatch = 1024;
-
-// A drawn sample waiting for its visibility: its bin (from the pair's first), the point, and
-// f x inv_pdf.
-struct PendingSample {
-  int bin;
-  Vec3 x;
-  double value;
-};
-
 // Per-thread state, reused across pairs so the hot path does not allocate.
 struct Scratch {
   explicit Scratch(const ConnectionMesh& mesh) : connection(mesh) {}
   EllipsoidalConnection connection;
   std::vector<std::uint32_t> arc_strata;
-  std::vector<PendingSample> pending;
-  std::vector<Vec3> points;
-  std::vector<std::uint8_t> seen, lit;
-  std::vector<std::uint32_t> still;  // pending samples visible from s, for the l leg
-  std::vector<double> bin_sum;       // a pair's sums per bin (from its first bin)
-  std::vector<long long> counts;     // and its samples per bin
+  VisibilityBatch batch;          // the pair's samples waiting for their occlusion rays
+  std::vector<double> bin_sum;    // a pair's sums per bin (from its first bin)
+  std::vector<long long> counts;  // and its samples per bin
 };
 
 class EllipsoidalEstimator final : public Estimator {
@@ -298,7 +283,7 @@ class EllipsoidalEstimator final : public Estimator {
     double carry = 0.0;
     const int k0 = conn.first_bin();
     sc.bin_sum.assign(std::size_t(conn.last_bin() - k0 + 1), 0.0);
-    sc.pending.clear();
+    sc.batch.clear();
     std::vector<long long>& counts = sc.counts;
     counts.assign(sc.bin_sum.size(), 0);
     for (int k = k0; k <= conn.last_bin(); ++k) {
@@ -315,7 +300,7 @@ class EllipsoidalEstimator final : public Estimator {
       counts[std::size_t(k - k0)] = n;
       sample_bin(sc, k, l, s, one_leg, n, rng);
     }
-    resolve_visibility(sc, l, s, one_leg);
+    sc.batch.resolve(m_rays, l.p, s.p, one_leg, sc.bin_sum.data());
     for (int k = k0; k <= conn.last_bin(); ++k) {
       const long long n = counts[std::size_t(k - k0)];
       if (n > 0) row[k] += double(samples) / double(n) * sc.bin_sum[std::size_t(k - k0)];
@@ -379,7 +364,7 @@ class EllipsoidalEstimator final : public Estimator {
   }
 
   // Bin k's n samples, their f x inv_pdf summed into sc.bin_sum in sample order: at once where
-  // visibility needs no ray, else through sc.pending (resolve_visibility).
+  // visibility needs no ray, else through sc.batch.
   void sample_bin(Scratch& sc, int k, const WallSpot& l, const WallSpot& s, bool one_leg,
                   long long n, Pcg32& rng) const {
     const bool lhs = n <= kMaxArcStrata;
@@ -401,36 +386,12 @@ class EllipsoidalEstimator final : public Estimator {
       if (!(f > 0.0)) continue;
       const int bin = k - sc.connection.first_bin();
       if (m_visibility == VisibilityMode::Rays) {
-        sc.pending.push_back({bin, x.p, f * cs.inv_pdf});
-        if (sc.pending.size() >= kVisibilityBatch) resolve_visibility(sc, l, s, one_leg);
+        if (sc.batch.add(bin, x.p, f * cs.inv_pdf))
+          sc.batch.resolve(m_rays, l.p, s.p, one_leg, sc.bin_sum.data());
       } else if (visible(cs.triangle, l.p, x.p, s.p, one_leg)) {
         sc.bin_sum[std::size_t(bin)] += f * cs.inv_pdf;
       }
     }
-  }
-
-  // The pending samples' two legs (V(x, s), then V(l, x) for those s sees, as visible() tests
-  // them), the visible ones' values added to their bins in sample order; the list is emptied.
-  void resolve_visibility(Scratch& sc, const WallSpot& l, const WallSpot& s, bool one_leg) const {
-    const std::size_t n = sc.pending.size();
-    if (n == 0) return;
-    sc.points.resize(n);
-    sc.seen.resize(n);
-    for (std::size_t i = 0; i < n; ++i) sc.points[i] = sc.pending[i].x;
-    m_rays.visible_from(s.p, sc.points.data(), n, sc.seen.data());
-    if (!one_leg) {
-      sc.still.clear();
-      for (std::size_t i = 0; i < n; ++i)
-        if (sc.seen[i]) sc.still.push_back(std::uint32_t(i));
-      for (std::size_t j = 0; j < sc.still.size(); ++j) sc.points[j] = sc.pending[sc.still[j]].x;
-      std::vector<std::uint8_t>& lit = sc.lit;
-      lit.resize(sc.still.size());
-      m_rays.visible_from(l.p, sc.points.data(), sc.still.size(), lit.data());
-      for (std::size_t j = 0; j < sc.still.size(); ++j) sc.seen[sc.still[j]] = lit[j];
-    }
-    for (std::size_t i = 0; i < n; ++i)
-      if (sc.seen[i]) sc.bin_sum[std::size_t(sc.pending[i].bin)] += sc.pending[i].value;
-    sc.pending.clear();
   }
 
   // All triangles in one plane (render/interreflection.h).
