@@ -125,31 +125,46 @@ void write_speed_plot(const BenchReport& report, const std::filesystem::path& pa
     put(img, "reference error", {kLeft + 6, py(ref_err) - 5}, 0.4);
   }
 
-  // Curves in ladder order (coarse to fine, as run), with markers.
+  // Curves in ladder order (coarse to fine, as run), with markers: one curve per method and
+  // ladder, the time-budget ladder's thinner with hollow markers (joined to the sample ladder it
+  // would zig-zag back across it).
   std::vector<std::string> methods;
   for (const auto& r : report.runs)
     if (std::find(methods.begin(), methods.end(), r.method) == methods.end())
       methods.push_back(r.method);
+  bool any_budget = false;
   for (const std::string& m : methods) {
-    std::vector<std::pair<double, double>> pts;
-    for (const auto& r : report.runs)
-      if (r.method == m && r.seconds > 0 && r.rel_l2 > 0) pts.push_back({r.seconds, r.rel_l2});
-    const cv::Scalar c = method_colour(methods, m);
-    for (std::size_t i = 1; i < pts.size(); ++i)
-      cv::line(img, {px(pts[i - 1].first), py(pts[i - 1].second)},
-               {px(pts[i].first), py(pts[i].second)}, c, 2, cv::LINE_AA);
-    for (const auto& [t, e] : pts) {
-      if (m == kBaselineMethod)
-        cv::circle(img, {px(t), py(e)}, 4, c, cv::FILLED, cv::LINE_AA);
-      else
-        cv::rectangle(img, cv::Rect(px(t) - 4, py(e) - 4, 9, 9), c, cv::FILLED);
+    for (const BudgetKind kind : {BudgetKind::Samples, BudgetKind::Seconds}) {
+      std::vector<std::pair<double, double>> pts;
+      for (const auto& r : report.runs)
+        if (r.method == m && r.kind == kind && r.seconds > 0 && r.rel_l2 > 0)
+          pts.push_back({r.seconds, r.rel_l2});
+      const bool budget = kind == BudgetKind::Seconds;
+      any_budget |= budget && !pts.empty();
+      const cv::Scalar c = method_colour(methods, m);
+      for (std::size_t i = 1; i < pts.size(); ++i)
+        cv::line(img, {px(pts[i - 1].first), py(pts[i - 1].second)},
+                 {px(pts[i].first), py(pts[i].second)}, c, budget ? 1 : 2, cv::LINE_AA);
+      const int fill = budget ? 2 : cv::FILLED;
+      for (const auto& [t, e] : pts) {
+        if (m == kBaselineMethod)
+          cv::circle(img, {px(t), py(e)}, 4, c, fill, cv::LINE_AA);
+        else
+          cv::rectangle(img, cv::Rect(px(t) - 4, py(e) - 4, 9, 9), c, fill);
+      }
     }
   }
 
-  // Legend (top right).
+  // Legend (top right), with a line for the hollow markers when there are time budgets.
   const int lx = kLeft + pw - 170, ly = kTop + 10;
-  cv::rectangle(img, cv::Rect(lx, ly, 160, 12 + 20 * int(methods.size())), kWhite, cv::FILLED);
-  cv::rectangle(img, cv::Rect(lx, ly, 160, 12 + 20 * int(methods.size())), kBlack, 1);
+  const int rows = int(methods.size()) + (any_budget ? 1 : 0);
+  cv::rectangle(img, cv::Rect(lx, ly, 160, 12 + 20 * rows), kWhite, cv::FILLED);
+  cv::rectangle(img, cv::Rect(lx, ly, 160, 12 + 20 * rows), kBlack, 1);
+  if (any_budget) {
+    const int y = ly + 16 + 20 * int(methods.size());
+    cv::rectangle(img, cv::Rect(lx + 19, y - 4, 9, 9), kBlack, 1);
+    put(img, "time budget", {lx + 46, y + 5});
+  }
   for (std::size_t i = 0; i < methods.size(); ++i) {
     const int y = ly + 16 + 20 * int(i);
     const cv::Scalar c = method_colour(methods, methods[i]);
