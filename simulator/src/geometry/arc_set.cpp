@@ -5,18 +5,8 @@
 
 namespace ellipsis {
 
-double ArcSet::wrap(double x) {
-  // Fast paths for the usual |x| < 4 pi (one addition; the same result as the floor form up
-  // to the rounding of that addition), the floor form otherwise.
-  if (x >= 0.0 && x < kTwoPi) return x;
-  if (x < 0.0 && x >= -kTwoPi) {
-    const double r = x + kTwoPi;
-    return r < kTwoPi ? r : 0.0;  // x within rounding of 0 lands on 2 pi
-  }
-  if (x >= kTwoPi && x < 2.0 * kTwoPi) {
-    const double r = x - kTwoPi;
-    return r >= 0.0 && r < kTwoPi ? r : 0.0;
-  }
+// |x| beyond the fast paths of wrap() (ArcSet.h): the floor form.
+double ArcSet::wrap_far(double x) {
   double r = x - kTwoPi * std::floor(x / kTwoPi);
   if (!(r >= 0.0) || r >= kTwoPi) r = 0.0;  // rounding can land exactly on 2 pi
   return r;

@@ -34,8 +34,25 @@ struct ArcSet {
   }
   // Intersect with the arc [start, start + length] (length in [0, 2 pi]).
   void intersect(double start, double length);
-  // Wraps an angle into [0, 2 pi).
-  static double wrap(double x);
+  // Wraps an angle into [0, 2 pi). Inline: it runs several times per section cut, the hot path
+  // of every ellipsoidal sample.
+  static double wrap(double x) {
+    // Fast paths for the usual |x| < 4 pi (one addition; the same result as the floor form up
+    // to the rounding of that addition), the floor form otherwise.
+    if (x >= 0.0 && x < kTwoPi) return x;
+    if (x < 0.0 && x >= -kTwoPi) {
+      const double r = x + kTwoPi;
+      return r < kTwoPi ? r : 0.0;  // x within rounding of 0 lands on 2 pi
+    }
+    if (x >= kTwoPi && x < 2.0 * kTwoPi) {
+      const double r = x - kTwoPi;
+      return r >= 0.0 && r < kTwoPi ? r : 0.0;
+    }
+    return wrap_far(x);
+  }
+
+ private:
+  static double wrap_far(double x);
 };
 
 }  // namespace ellipsis
