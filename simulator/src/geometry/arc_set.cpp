@@ -5,7 +5,7 @@
 
 namespace ellipsis {
 
-// |x| beyond the fast paths of wrap() (ArcSet.h): the floor form.
+// |x| beyond the fast paths of wrap() (arc_set.h): the floor form.
 double ArcSet::wrap_far(double x) {
   double r = x - kTwoPi * std::floor(x / kTwoPi);
   if (!(r >= 0.0) || r >= kTwoPi) r = 0.0;  // rounding can land exactly on 2 pi
