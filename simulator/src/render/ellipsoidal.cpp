@@ -100,8 +100,9 @@ struct Scratch {
   EllipsoidalConnection connection;
   std::vector<std::uint32_t> arc_strata;
   VisibilityBatch batch;          // the pair's samples waiting for their occlusion rays
-  std::vector<double> bin_sum;    // a pair's sums per bin (from its first bin)
-  std::vector<long long> counts;  // and its samples per bin
+  std::vector<double> weights;    // a pair's allocation weights per bin (from its first bin),
+  std::vector<double> bin_sum;    // its sums
+  std::vector<long long> counts;  // and its samples
 };
 
 class EllipsoidalEstimator final : public Estimator {
@@ -244,12 +245,16 @@ class EllipsoidalEstimator final : public Estimator {
     m_cluster_laser_guide = m_laser_guide.subset(ids);
   }
 
-  // The bins of the pair conn was set up for with an allocation weight, and their sum.
-  void allocation_totals(const EllipsoidalConnection& conn, int* active, double* wtotal) const {
+  // The allocation weights of the pair conn was set up for, per bin from its first, into
+  // `weights`; the bins with a weight, and their sum.
+  void allocation_totals(const EllipsoidalConnection& conn, std::vector<double>* weights,
+                         int* active, double* wtotal) const {
     *active = 0;
     *wtotal = 0.0;
+    weights->clear();
     for (int k = conn.first_bin(); k <= conn.last_bin(); ++k) {
       const double w = allocation_weight(conn, k);
+      weights->push_back(w);
       if (!(w > 0.0)) continue;
       ++*active;
       *wtotal += w;
@@ -270,7 +275,7 @@ class EllipsoidalEstimator final : public Estimator {
     // pairs), between kPairShareMin and kPairShareMax of `samples` per bin.
     int active = 0;
     double wtotal = 0.0;
-    allocation_totals(conn, &active, &wtotal);
+    allocation_totals(conn, &sc.weights, &active, &wtotal);
     if (active == 0) return;
     const bool proportional =
         m_allocation != EllipsoidalOptions::Allocation::Uniform && wtotal > 0.0 && samples > 1;
@@ -287,7 +292,7 @@ class EllipsoidalEstimator final : public Estimator {
     std::vector<long long>& counts = sc.counts;
     counts.assign(sc.bin_sum.size(), 0);
     for (int k = k0; k <= conn.last_bin(); ++k) {
-      const double w = allocation_weight(conn, k);
+      const double w = sc.weights[std::size_t(k - k0)];
       if (!(w > 0.0)) continue;
       long long n = samples;
       if (proportional) {
@@ -317,11 +322,12 @@ class EllipsoidalEstimator final : public Estimator {
     EllipsoidalConnection conn(m_mesh);
     double weight = 0.0;
     long long bins = 0;
+    std::vector<double> weights;
     for (const std::size_t pair : spread_subset(pairs, n)) {
       if (!setup_pair(conn, pair)) continue;
       int active = 0;
       double wtotal = 0.0;
-      allocation_totals(conn, &active, &wtotal);
+      allocation_totals(conn, &weights, &active, &wtotal);
       weight += wtotal;
       bins += active;
     }
