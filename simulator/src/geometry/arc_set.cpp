@@ -18,6 +18,10 @@ void ArcSet::intersect(double start, double length) {
     count = 0;
     return;
   }
+  if (is_full()) {  // the first cut: the new arc itself (it may run past 2 pi), unsplit
+    arcs[0] = {wrap(start), length};
+    return;
+  }
   std::array<Arc, kCapacity> out{};
   int n = 0;
   auto add = [&](double s, double l) {

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "ellipsis/geometry/arc_cosine.h"
 #include "ellipsis/geometry/closest_point.h"
 
 namespace ellipsis {
@@ -180,7 +181,7 @@ bool compute_section_excess(const SectionSetup& s, double delta, EllipseSection*
       arcs.count = 0;
       return false;
     }
-    const double beta = std::acos(gamma);
+    const double beta = arc_cosine(gamma);
     arcs.intersect(alpha - beta, 2.0 * beta);
     if (arcs.count == 0) return false;
   }

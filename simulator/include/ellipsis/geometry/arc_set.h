@@ -37,12 +37,16 @@ struct ArcSet {
   // Wraps an angle into [0, 2 pi). Inline: it runs several times per section cut, the hot path
   // of every ellipsoidal sample.
   static double wrap(double x) {
-    // Fast paths for the usual |x| < 4 pi (one addition; the same result as the floor form up
-    // to the rounding of that addition), the floor form otherwise.
+    // Fast paths for the usual |x| < 4 pi (one or two additions; the same result as the floor
+    // form up to the rounding of those additions), the floor form otherwise.
     if (x >= 0.0 && x < kTwoPi) return x;
     if (x < 0.0 && x >= -kTwoPi) {
       const double r = x + kTwoPi;
       return r < kTwoPi ? r : 0.0;  // x within rounding of 0 lands on 2 pi
+    }
+    if (x < -kTwoPi && x >= -2.0 * kTwoPi) {  // a cut's start (> -2 pi) less an arc's start
+      const double r = (x + kTwoPi) + kTwoPi;
+      return r >= 0.0 && r < kTwoPi ? r : 0.0;
     }
     if (x >= kTwoPi && x < 2.0 * kTwoPi) {
       const double r = x - kTwoPi;
