@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ellipsis/geometry/sine_cosine.h"
+
 namespace ellipsis {
 
 bool sample_arcs(const EllipseSection& sec, double u, ArcSample* out) {
@@ -15,7 +17,8 @@ bool sample_arcs(const EllipseSection& sec, double u, ArcSample* out) {
   for (; i + 1 < arcs.count && t >= arcs.arcs[i].length; ++i) t -= arcs.arcs[i].length;
   const Arc& arc = arcs.arcs[i];
   const double phi = arc.start + std::clamp(t, 0.0, arc.length);
-  const double cp = std::cos(phi), sp = std::sin(phi);  // one pair for all three
+  const SineCosine sc = sine_cosine(phi);  // one pair for all three
+  const double cp = sc.cos, sp = sc.sin;
   out->phi = phi;
   out->x = sec.point(cp, sp);
   out->pdf_angle = 1.0 / total;
