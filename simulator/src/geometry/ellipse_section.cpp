@@ -120,6 +120,56 @@ SectionSetup prepare_section(const Foci& foci, const Triangle& tri) {
   return s;
 }
 
+namespace {
+
+// Keeps the part of `arcs` on the inner side of an edge: the ellipse point at angle phi is
+// inside where rho cos(phi - alpha) <= inside (the edge normal's direction alpha and length rho
+// in the ellipse's angle, `inside` the centre's signed distance inside the edge). False when
+// nothing is left.
+bool cut_edge(double rho, double alpha, double inside, ArcSet* arcs) {
+  if (!(rho > 0.0)) return true;
+  const double gamma = -inside / rho;
+  if (gamma <= -1.0) return true;  // the whole ellipse is on the inner side of this edge
+  if (!(gamma < 1.0)) {            // wholly outside (or touching): no measure
+    arcs->count = 0;
+    return false;
+  }
+  const double beta = arc_cosine(gamma);
+  arcs->intersect(alpha - beta, 2.0 * beta);
+  return arcs->count > 0;
+}
+
+// compute_section_excess on a sphere (h = 0, the confocal case): a = b = the radius r = delta / 2,
+// the section a circle of radius sqrt(r^2 - dn^2) about the foot o, and the general
+// coefficients reduce to g = (d^2 + dn^2) / r = r, c = bc = 0. Each edge's direction is the
+// setup's (it does not depend on tau): one square root per section instead of three.
+bool compute_sphere_section(const SectionSetup& s, double delta, EllipseSection* out) {
+  const double r = 0.5 * delta;
+  const double adn = std::abs(s.dn);
+  const double d2 = (r - adn) * (r + adn);
+  if (!(d2 > 0.0)) return false;  // the plane misses (or only touches) the sphere
+  const double d = std::sqrt(d2);
+  if (!(d > 0.0) || !std::isfinite(d)) return false;
+  out->a = r;
+  out->b = r;
+  out->m1 = d;
+  out->m2 = d;
+  out->a1 = s.a1;
+  out->a2 = s.a2;
+  out->n = s.n;
+  out->centre = s.o;
+  out->g = r;
+  out->c = 0.0;
+  out->bc = 0.0;
+  ArcSet& arcs = out->arcs;
+  arcs.set_full();
+  for (int e = 0; e < 3; ++e)
+    if (!cut_edge(d * s.en_norm[e], s.alpha[e], -s.ec[e], &arcs)) return false;
+  return arcs.count > 0;
+}
+
+}  // namespace
+
 bool compute_section(const SectionSetup& s, double tau, EllipseSection* out) {
   return compute_section_excess(s, tau - 2.0 * s.h, out);
 }
@@ -132,6 +182,7 @@ bool compute_section_excess(const SectionSetup& s, double delta, EllipseSection*
   // is inside the spheroid (the exact minimum also covers the seed's "far side of a focus'
   // tangent plane" test, which is a weaker form of it).
   if (!(delta > s.excess_min) || !(delta < s.excess_max)) return false;
+  if (s.sphere) return compute_sphere_section(s, delta, out);
   const double a = s.h + 0.5 * delta;
   const double b2 = 0.25 * delta * (4.0 * s.h + delta);
   if (!(b2 > 0.0)) return false;
@@ -163,27 +214,10 @@ bool compute_section_excess(const SectionSetup& s, double delta, EllipseSection*
   ArcSet& arcs = out->arcs;
   arcs.set_full();
   for (int e = 0; e < 3; ++e) {
-    double rho, alpha;
-    if (s.sphere) {  // m1 = m2 (to rounding): the direction is the edge normal's
-      rho = m2 * s.en_norm[e];
-      alpha = s.alpha[e];
-    } else {
-      const double wx = m1 * s.en[e][0], wy = m2 * s.en[e][1];
-      rho = std::sqrt(wx * wx + wy * wy);
-      alpha = std::atan2(wy, wx);
-    }
-    if (!(rho > 0.0)) continue;
+    const double wx = m1 * s.en[e][0], wy = m2 * s.en[e][1];
+    const double rho = std::sqrt(wx * wx + wy * wy);
     // Signed distance of the ellipse centre inside edge e, over the ellipse's "radius" there.
-    const double inside = s.en[e][0] * yc - s.ec[e];
-    const double gamma = -inside / rho;
-    if (gamma <= -1.0) continue;  // the whole ellipse is on the inner side of this edge
-    if (!(gamma < 1.0)) {         // wholly outside (or touching): no measure
-      arcs.count = 0;
-      return false;
-    }
-    const double beta = arc_cosine(gamma);
-    arcs.intersect(alpha - beta, 2.0 * beta);
-    if (arcs.count == 0) return false;
+    if (!cut_edge(rho, std::atan2(wy, wx), s.en[e][0] * yc - s.ec[e], &arcs)) return false;
   }
   return arcs.count > 0;
 }
