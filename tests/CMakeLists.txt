@@ -16,6 +16,7 @@ set(ELLIPSIS_SLOW_TESTS
     "Ellipsoidal.AllocationAndVisibilityGuide*"        # statistical: many independent renders
     "Ellipsoidal.AgreesWithPathtraceOnTheBunny"        # statistical: two estimators agree
     "Ellipsoidal.SubdividedMeshKeepsTheMean"           # statistical: 44 renders, 58,784 triangles
+    "EllipsoidalClusters.AgreeWithTheOneLevelChoicePerBin" # statistical: 160 renders
     "TimeBudget.HoldsWhenOnePassIsLongerThanTheBudget" # a 1 s budget, timed
     "TimeBudget.PartialLastPassIsUnbiased"             # statistical: 32 renders
     "SensorFit.*"                                      # per-scan-point fits (~5-10 s each)

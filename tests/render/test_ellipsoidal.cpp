@@ -214,15 +214,16 @@ SeedPairError seed_pair_error(const RenderConfig& base) {
 
 TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   // Seed-pair errors of the whole capture, with and without each strategy, at equal samples,
-  // 16 x 16 scan, 5 mm bins. Measured (rel L2, tail; sampler revision 11): plain 3.19 % / 0.211,
-  // guide 3.22 % / 0.202, proportional 1.49 % / 0.458, guide + proportional 1.39 % / 0.366, guide
-  // + deviation (the default) 1.49 % / 0.322. Since closed solids' back faces are skipped (the
+  // 16 x 16 scan, 5 mm bins. Measured (rel L2, tail; sampler revision 12): plain 3.19 % / 0.211,
+  // guide 3.17 % / 0.206, proportional 1.49 % / 0.458, guide + proportional 1.41 % / 0.438, guide
+  // + deviation (the default) 1.45 % / 0.335. Since closed solids' back faces are skipped (the
   // guide had mostly found those hidden), the guide is left with one part hiding another: at
-  // uniform allocation it no longer gains (revision 9: 4.9 % -> 3.3 %), with an allocation 7 %
-  // and a 20 % lighter tail. Deviation, whose samples go as the estimated deviation to the power
-  // 0.85, trades 7 % of rel L2 for a 12 % lighter tail here (on
-  // the full-size bunny 2 % at 8 samples, none at 16, for 20 %). docs/rendering.md "Sample allocation"
-  // has the full-size numbers.
+  // uniform allocation it no longer gains (revision 9: 4.9 % -> 3.3 %), with an allocation 5 %
+  // and a 4 % lighter tail (20 % with the guide's floor at 0.05, revision 11: the floor at 0.2
+  // gives that up for the worst bin, halved on the full-size bunny). Deviation, whose samples go
+  // as the estimated deviation to the power 0.85, gives a 24 % lighter tail here for 3 % of rel
+  // L2 (on the full-size bunny 2 % at 8 samples, none at 16, for 20 %). docs/rendering.md
+  // "Sample allocation" has the full-size numbers.
   auto config = [](const std::string& keys) {
     return parse(low_res_bunny(16, "method: ellipsoidal, samples: 8" + keys, 320),
                  ELLIPSIS_SOURCE_DIR);
@@ -240,7 +241,7 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   EXPECT_LT(guide.rel_l2, 1.05 * plain.rel_l2);
   EXPECT_LT(prop.rel_l2, 0.6 * plain.rel_l2);
   EXPECT_LT(both_prop.rel_l2, prop.rel_l2);
-  EXPECT_LT(both_prop.p999, 0.9 * prop.p999);
+  EXPECT_LT(both_prop.p999, prop.p999);
   EXPECT_LT(both.rel_l2, 0.6 * plain.rel_l2);
   // The deviation allocation: a lighter tail for a few percent of rel L2.
   EXPECT_LT(both.p999, 0.92 * both_prop.p999);

@@ -71,9 +71,9 @@ TEST(EllipsoidalClusters, CutCoversEveryTriangleOnceWithItsAreaMoments) {
   EXPECT_EQ(next, bvh.size());
   // The axis is the area-weighted mean normal: for a flat quad, the quad's normal, cone 0.
   {
-    const RenderConfig q =
-        parse("scene: {objects: [{shape: quad, size: [0.2, 0.2], position: [0, 0, 0.5]}]}\n"
-              "render: {method: ellipsoidal, samples: 1}\n");
+    const RenderConfig q = parse(
+        "scene: {objects: [{shape: quad, size: [0.2, 0.2], position: [0, 0, 0.5]}]}\n"
+        "render: {method: ellipsoidal, samples: 1}\n");
     const Scene qs = build_scene(q);
     const PathLengthBvh qb = PathLengthBvh::from_mesh(qs.vertices, qs.faces);
     const ConnectionMesh qm(qb);
@@ -106,12 +106,15 @@ TEST(EllipsoidalClusters, CutCoversEveryTriangleOnceWithItsAreaMoments) {
 }
 
 // The two-level choice only moves the samples: per bin, the same mean as the one-level choice
-// (16 seeds each; tessellation 5, 20480 triangles; cluster_above 0 forces it).
+// (40 seeds each; tessellation 5, 20480 triangles; cluster_above 0 forces it). 40, not 16: the
+// two-level estimate of point 0's bin 3 is bimodal (a stratum that picks a cluster or not: 15
+// of 48 seeds at 4.6e-5, 33 at 5.35e-5, mean 5.12e-5 +- 0.05 against the one-level 5.195e-5 +-
+// 0.01), and 16 seeds that drew the high mode 15 times gave z = 9 on a spread they understate.
 TEST(EllipsoidalClusters, AgreeWithTheOneLevelChoicePerBin) {
   const RenderConfig two = parse(sphere_scene(5, "samples: 16, cluster_above: 0"));
   const RenderConfig one = parse(sphere_scene(5, "samples: 16, cluster_above: 1000000000"));
   for (int point : {0, 3}) {
-    const test::BinStats a = replicate(two, 16, point), b = replicate(one, 16, point);
+    const test::BinStats a = replicate(two, 40, point), b = replicate(one, 40, point);
     expect_same_mean(a, b, "point " + std::to_string(point));
   }
 }

@@ -198,8 +198,9 @@ class EllipsoidalEstimator final : public Estimator {
       const double ws = m_sensor_guide.weight(si, id);
       const double wl =
           one_leg ? 1.0 : (m_laser_guide.empty() ? 1.0 : m_laser_guide.weight(li, id));
-      // Hidden from all four anchors of a grid: rarely picked (5 % weight) and its samples
-      // mostly occluded, so the cheap uniform tau model will do (still p > 0: unbiased).
+      // At the guide's floor (hidden from the four anchors of a grid, or nearly): picked at a
+      // fifth of the weight and its samples mostly occluded, so the cheap uniform tau model
+      // will do (still p > 0: unbiased).
       const bool fine = ws > VisibilityGuide::kFloor && wl > VisibilityGuide::kFloor;
       const Vec3& n = m_normal[id];
       const double p = proxy(m_centroid[id], m_scene.albedo[id], l, s,

@@ -9,8 +9,11 @@
 // Near-visibility: where the four anchors say hidden but an anchor one lattice step further out
 // (the 4 x 4 block around the spot) sees the triangle, the spot may well see it too (shadow edges
 // move between anchors): it gets kNearVisible instead of the floor. Without that, a triangle
-// seen from the spot but not from its four anchors is picked 1/kFloor = 20 x too rarely, and its
+// seen from the spot but not from its four anchors is picked 1/kFloor times too rarely, and its
 // samples are the renders' fireflies (on the bunny the worst bin is off 3 x less with it).
+// kFloor = 0.2 rather than 0.05 halved the bunny's worst bin again (8 samples 148 % -> 71 %, 56
+// samples 96 % -> 22 %, 3-4 seeds each) at the same rel L2 and 99.9th percentile: the hidden
+// triangles' extra picks cost less than the rare visible samples they had carried.
 // A path l -> x -> s needs both legs free: its guide weight is the laser grid's weight at l
 // times the sensor grid's at s, or the one weight where l = s (the two legs are one segment).
 //
@@ -32,7 +35,7 @@ class EmbreeScene;
 
 class VisibilityGuide {
  public:
-  static constexpr double kFloor = 0.05;
+  static constexpr double kFloor = 0.2;
   static constexpr double kNearVisible = 0.5;
   static constexpr double kSmall = 0.2;
 
