@@ -212,6 +212,53 @@ SeedPairError seed_pair_error(const RenderConfig& base) {
   return {std::sqrt(d2 / 2 / m2), p999};
 }
 
+// Per-bin mean and standard error of one scan point over `seeds` renders at exactly c's sample
+// count (replicate() varies it; here the one-sample path itself is under test).
+BinStats replicate_fixed(RenderConfig c, int seeds, int point) {
+  const int bins = c.time.bins;
+  std::vector<double> s1(bins, 0.0), s2(bins, 0.0);
+  for (int r = 0; r < seeds; ++r) {
+    c.render.seed = 2000 + r;
+    const RenderResult res = render(c, {});
+    const float* h = res.capture.H.data() + std::size_t(point) * bins;
+    for (int k = 0; k < bins; ++k) {
+      s1[k] += h[k];
+      s2[k] += double(h[k]) * h[k];
+    }
+  }
+  BinStats out{std::vector<double>(bins), std::vector<double>(bins)};
+  for (int k = 0; k < bins; ++k) {
+    out.mean[k] = s1[k] / seeds;
+    const double var =
+        std::max(0.0, (s2[k] / seeds - out.mean[k] * out.mean[k]) * seeds / (seeds - 1));
+    out.se[k] = std::sqrt(var / seeds);
+  }
+  return out;
+}
+
+TEST(Ellipsoidal, OneSamplePassSplitsSamplesAcrossPairsAndKeepsTheMean) {
+  // At samples: 1 the pairs above the scan's mean get up to 4 samples per bin, split over their
+  // bins by deviation; the others keep one per bin (until sampler revision 12 every pair did).
+  // On the 1.2 m scan of the test below: the means are those of the uniform pass at a central
+  // point (given more) and a corner (one per bin), and the capture's seed-pair error is lower
+  // (measured: 4.8 % against 9.4 %; the full-size bunny 6.3 % against 9.7 %).
+  const auto wide = [](const std::string& keys) {
+    std::string text = low_res_bunny(8, "method: ellipsoidal, samples: 1" + keys, 320);
+    const std::string narrow = "extent: [0.6, 0.6]";
+    text.replace(text.find(narrow), narrow.size(), "extent: [1.2, 1.2]");
+    return parse(text, ELLIPSIS_SOURCE_DIR);
+  };
+  const RenderConfig split = wide(""), uniform = wide(", allocation: uniform");
+  for (int point : {27, 0}) {
+    const BinStats a = replicate_fixed(split, 48, point), b = replicate_fixed(uniform, 48, point);
+    expect_same_mean(a, b, "one sample, point " + std::to_string(point));
+  }
+  const SeedPairError e_split = seed_pair_error(split), e_uniform = seed_pair_error(uniform);
+  std::printf("one sample: seed-pair rel L2 split %.4f, uniform %.4f\n", e_split.rel_l2,
+              e_uniform.rel_l2);
+  EXPECT_LT(e_split.rel_l2, 0.85 * e_uniform.rel_l2);
+}
+
 TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   // Seed-pair errors of the whole capture, with and without each strategy, at equal samples,
   // 16 x 16 scan, 5 mm bins. Measured (rel L2, tail; sampler revision 12): plain 3.19 % / 0.211,

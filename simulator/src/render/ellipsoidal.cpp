@@ -273,18 +273,22 @@ class EllipsoidalEstimator final : public Estimator {
     // Samples: `samples` per bin on average, allocated by render.allocation (every bin with
     // signal keeps at least one sample, so each stays unbiased); with render.pair_allocation
     // the pair's total follows its estimated deviation against the scan's mean (Neyman across
-    // pairs), between kPairShareMin and kPairShareMax of `samples` per bin.
+    // pairs), between kPairShareMin and kPairShareMax of `samples` per bin and at least one
+    // (so at samples = 1 the mean is above one: the bunny's pass costs 5 % more, for 9.7 % ->
+    // 6.3 % rel L2).
     int active = 0;
     double wtotal = 0.0;
     allocation_totals(conn, &sc.weights, &active, &wtotal);
     if (active == 0) return;
-    const bool proportional =
-        m_allocation != EllipsoidalOptions::Allocation::Uniform && wtotal > 0.0 && samples > 1;
+    const bool allocating = m_allocation != EllipsoidalOptions::Allocation::Uniform && wtotal > 0.0;
     double per_bin = double(samples);
-    if (proportional && m_weight_per_bin > 0.0)
+    if (allocating && m_weight_per_bin > 0.0)
       per_bin = std::clamp(double(samples) * wtotal / (double(active) * m_weight_per_bin),
                            std::max(1.0, kPairShareMin * double(samples)),
                            kPairShareMax * double(samples));
+    // At one sample per bin only a pair given more than that has samples to move (the others
+    // keep one per bin: uniform).
+    const bool proportional = allocating && (samples > 1 || per_bin > 1.0);
     const double spare = (per_bin - 1.0) * double(active);  // beyond one per active bin
     double carry = 0.0;
     const int k0 = conn.first_bin();
