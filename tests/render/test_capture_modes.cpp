@@ -94,7 +94,11 @@ TEST(CaptureModes, SingleLaserPatchesAgainstQuadrature) {
         parse(config(quad(pc.position, pc.rotation, pc.w, pc.h, 0.7),
                      "{mode: single, laser_spot: [-0.3, 0.1], grid: [1, 1], extent: [0.01, 0.01]}",
                      w, "{method: ellipsoidal, samples: 32}"));
-    const BinStats got = replicate_pairs(c, 24)[0];
+    // 64 seeds: since large triangles are picked by their exact area in a bin (sampler revision
+    // 14) the tilted patch's last bins, a corner of each triangle, get few samples and a skewed
+    // spread; its bin 115 was 1.5 % high at z = 5.6 with 24 seeds and z = 7 with 40, and 400
+    // seeds agree with the quadrature at z = 0.24 (bins 110-115 all within z = 1.7).
+    const BinStats got = replicate_pairs(c, 64)[0];
     const auto ref =
         test::PairPatchReference{1.0, 0.7, 8192}.bins(l, s, poly, {}, w.t0, w.dt, w.bins);
     const double rel = compare(got, ref, pc.name);

@@ -295,6 +295,18 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   EXPECT_LT(both.rel_l2, 1.1 * both_prop.rel_l2);
 }
 
+TEST(Ellipsoidal, LargeTrianglesArePickedByTheirExactAreaInTheBin) {
+  // A 0.3 m quad 0.3 m in front of the spot: two triangles far too large for the tent, whose
+  // area crowds into the first bins of their ranges. Picked by their exact area in each bin
+  // (area_below) rather than the bin's share of their range, the seed-pair error at 2 samples
+  // is 8.8 % instead of 20.9 % (measured); FinitePatchesAgainstQuadrature checks the mean.
+  const RenderConfig c = parse(quad_scene(V3(0.12, -0.07, 0.3), {0, 0, 0}, 0.3, 0.3, 0.7,
+                                          "{bins: 160, bin_width: 0.004, start: 0.48}", 2));
+  const SeedPairError e = seed_pair_error(c);
+  std::printf("large triangles at 2 samples: seed-pair rel L2 %.4f\n", e.rel_l2);
+  EXPECT_LT(e.rel_l2, 0.13);
+}
+
 TEST(Ellipsoidal, AllocationAndVisibilityGuideAcrossScanPointsLowerTheError) {
   // Samples across scan points by their estimated deviation (render.pair_allocation) on a scan
   // wide enough for the points' signals to differ (1.2 m, the bunny's signal norms then spread
@@ -456,7 +468,9 @@ TEST(Ellipsoidal, ConvexShortcutAndBackFacesKeepTheMean) {
                               "]}\ncapture: {grid: [2, 2]}\n"
                               "time: {bins: 256, bin_width: 0.005, start: 0.6}\n"
                               "ground_truth: {enabled: false}\n";
-    expect_shortcuts_keep_the_mean(scene, 12, objects);
+    // 24 seeds: with 12 (sampler revision 14) a sphere tail bin at 2e-3 of the peak reached
+    // z = 5.01 on a rare pick (3.0e-7 against 4.8e-8; 12 other seeds agree at z < 5).
+    expect_shortcuts_keep_the_mean(scene, 24, objects);
     // Occlusion matters here (the back faces are hidden): without it the capture differs.
     const RenderConfig none =
         parse(scene + "render: {method: ellipsoidal, samples: 16, visibility: false}\n");

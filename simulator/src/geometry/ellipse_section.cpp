@@ -7,6 +7,7 @@
 
 #include "ellipsis/geometry/arc_cosine.h"
 #include "ellipsis/geometry/closest_point.h"
+#include "ellipsis/geometry/disc_area.h"
 
 namespace ellipsis {
 
@@ -93,6 +94,8 @@ SectionSetup prepare_section(const Foci& foci, const Triangle& tri) {
     const Vec3 r = (*p[i] - foci.centre) - s.dn * s.n;
     y[i][0] = r.dot(s.a1);
     y[i][1] = r.dot(s.a2);
+    s.y[i][0] = y[i][0];
+    s.y[i][1] = y[i][1];
   }
   // Orientation in the frame is counter-clockwise by construction (a1 x a2 = n); recompute it
   // from the projected coordinates so that rounding on slivers can never flip the half-planes.
@@ -169,6 +172,37 @@ bool compute_sphere_section(const SectionSetup& s, double delta, EllipseSection*
 }
 
 }  // namespace
+
+double area_below(const SectionSetup& s, double delta) {
+  if (s.degenerate || !(delta > s.excess_min)) return 0.0;
+  if (!(delta < s.excess_max)) return s.area;
+  const double adn = std::abs(s.dn);
+  double m1, m2, yc = 0.0;
+  if (s.sphere) {  // the disc of radius sqrt(r^2 - dn^2) about o, r = delta / 2
+    const double r = 0.5 * delta;
+    const double d2 = (r - adn) * (r + adn);
+    if (!(d2 > 0.0)) return 0.0;
+    m1 = m2 = std::sqrt(d2);
+  } else {  // the section's ellipse (the formulas of compute_section_excess)
+    const double a = s.h + 0.5 * delta;
+    const double b2 = 0.25 * delta * (4.0 * s.h + delta);
+    if (!(b2 > 0.0)) return 0.0;
+    const double s2 = b2 + s.h2un2;
+    const double sd = std::sqrt(s2);
+    const double d2 = (sd - adn) * (sd + adn);
+    if (!(d2 > 0.0)) return 0.0;
+    m2 = std::sqrt(b2) * std::sqrt(d2) / sd;
+    m1 = a * m2 / sd;
+    yc = s.kappa / s2;
+  }
+  if (!(m2 > 0.0) || !std::isfinite(m1)) return 0.0;
+  double q[3][2];
+  for (int i = 0; i < 3; ++i) {
+    q[i][0] = (s.y[i][0] - yc) / m1;
+    q[i][1] = s.y[i][1] / m2;
+  }
+  return std::min(s.area, m1 * m2 * triangle_disc_area(q, 1.0));
+}
 
 bool compute_section(const SectionSetup& s, double tau, EllipseSection* out) {
   return compute_section_excess(s, tau - 2.0 * s.h, out);

@@ -40,21 +40,22 @@ struct SectionSetup {
   // Zero or numerically zero area (2 area / diameter^2 < 1e-13, i.e. the plane is undetermined
   // by the rounding of the edges): never a section.
   bool degenerate = true;
-  Vec3 n = Vec3::UnitZ();  // unit normal (right-handed with the vertex order)
+  Vec3 n = Vec3::UnitZ();                       // unit normal (right-handed with the vertex order)
   Vec3 a1 = Vec3::UnitX(), a2 = Vec3::UnitY();  // in-plane frame: the ellipse's axes
-  Vec3 o = Vec3::Zero();   // foot of the spheroid centre on the plane (frame origin)
-  double dn = 0.0;         // n.(o - c)
-  double h = 0.0;          // half focal distance
-  double h2un2 = 0.0;      // h^2 un^2
-  double h2v2 = 0.0;       // h^2 |v|^2
-  double kappa = 0.0;      // h^2 dn un |v|
-  double en[3][2] = {};    // inward unit edge normals in the (a1, a2) frame (edge i: p_i -> p_i+1)
-  double ec[3] = {};       // en_i . y_i (y_i = frame coordinates of vertex i)
+  Vec3 o = Vec3::Zero();  // foot of the spheroid centre on the plane (frame origin)
+  double dn = 0.0;        // n.(o - c)
+  double h = 0.0;         // half focal distance
+  double h2un2 = 0.0;     // h^2 un^2
+  double h2v2 = 0.0;      // h^2 |v|^2
+  double kappa = 0.0;     // h^2 dn un |v|
+  double en[3][2] = {};   // inward unit edge normals in the (a1, a2) frame (edge i: p_i -> p_i+1)
+  double ec[3] = {};      // en_i . y_i (y_i = frame coordinates of vertex i)
+  double y[3][2] = {};    // the vertices' frame coordinates (relative to o)
   // Sphere (h = 0): the section is a circle (m1 = m2), so each edge's clipping direction
   // atan2(en_i) and |en_i| do not depend on tau; kept here to save an atan2 and a sqrt per edge.
   bool sphere = false;
   double alpha[3] = {}, en_norm[3] = {};
-  PathLengthRange range;   // exact path-length range over the triangle
+  PathLengthRange range;  // exact path-length range over the triangle
   // The same range as excess path length delta = tau - |f1 - f2| (>= 0), computed without
   // cancellation (Foci::excess) and widened on both sides by kRangeMargin ulp of the scale
   // range.max + |centre| (clamped at 0 below): a window that contains every tau where the
@@ -70,12 +71,12 @@ struct EllipseSection {
   double tau = 0.0, a = 0.0, b = 0.0;
   Vec3 centre = Vec3::Zero();
   Vec3 a1 = Vec3::UnitX(), a2 = Vec3::UnitY(), n = Vec3::UnitZ();
-  double m1 = 0.0, m2 = 0.0;           // semi-axes along a1, a2 (m1 >= m2)
-  double g = 0.0, c = 0.0, bc = 0.0;   // measure coefficients (G, C, B above)
+  double m1 = 0.0, m2 = 0.0;          // semi-axes along a1, a2 (m1 >= m2)
+  double g = 0.0, c = 0.0, bc = 0.0;  // measure coefficients (G, C, B above)
   ArcSet arcs;
 
   Vec3 point(double phi) const { return point(std::cos(phi), std::sin(phi)); }
-  Vec3 tangent(double phi) const;  // dx / dphi
+  Vec3 tangent(double phi) const;                                                 // dx / dphi
   double speed(double phi) const { return speed(std::cos(phi), std::sin(phi)); }  // dl / dphi
   // Area per unit tau per unit phi: dA = measure(phi) dtau dphi. Never negative.
   double measure(double phi) const { return measure_cos(std::cos(phi)); }
@@ -100,6 +101,13 @@ struct EllipseSection {
 // reported as "no section"; the measure so lost is bounded by area_rate * (a few ulp of the
 // scene scale), far below 1e-9 of the triangle area (see the README section).
 bool compute_section(const SectionSetup& setup, double tau, EllipseSection* out);
+
+// The area of the triangle whose excess path length is at most delta: 0 below the setup's
+// window, its area above it, and in between the area inside the section's ellipse, exactly
+// (geometry/disc_area.h after the map that makes the ellipse a unit circle). Its derivative in
+// delta is EllipseSection::area_rate (tested); the difference at two bin edges is the
+// triangle's area in the bin.
+double area_below(const SectionSetup& setup, double delta);
 
 // The same with the excess path length delta = tau - |f1 - f2| as input. Needles are resolved
 // to full relative precision this way (b^2 = delta (4h + delta) / 4 has no cancellation): a
