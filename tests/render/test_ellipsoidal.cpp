@@ -296,15 +296,21 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
 }
 
 TEST(Ellipsoidal, LargeTrianglesArePickedByTheirExactAreaInTheBin) {
-  // A 0.3 m quad 0.3 m in front of the spot: two triangles far too large for the tent, whose
-  // area crowds into the first bins of their ranges. Picked by their exact area in each bin
-  // (area_below) rather than the bin's share of their range, the seed-pair error at 2 samples
-  // is 8.8 % instead of 20.9 % (measured); FinitePatchesAgainstQuadrature checks the mean.
-  const RenderConfig c = parse(quad_scene(V3(0.12, -0.07, 0.3), {0, 0, 0}, 0.3, 0.3, 0.7,
-                                          "{bins: 160, bin_width: 0.004, start: 0.48}", 2));
-  const SeedPairError e = seed_pair_error(c);
-  std::printf("large triangles at 2 samples: seed-pair rel L2 %.4f\n", e.rel_l2);
-  EXPECT_LT(e.rel_l2, 0.13);
+  // Quads of two triangles far too large for the tent. Picked by their exact area in each bin
+  // (area_below) times the integrand's fall from the centroid's tau, rather than the bin's share
+  // of their range (measured seed-pair errors): a 0.3 m quad 0.3 m in front of the spot, whose
+  // area crowds into the first bins of its range, 6.4 % at 2 samples (20.9 % by the share; 8.8 %
+  // by the area alone), and a 0.6 m quad at 80 degrees, across which the integrand falls as the
+  // area grows, 1.5 % at 4 samples (5.4 % by the share; 8.0 % by the area alone).
+  // FinitePatchesAgainstQuadrature checks the mean.
+  const RenderConfig facing = parse(quad_scene(V3(0.12, -0.07, 0.3), {0, 0, 0}, 0.3, 0.3, 0.7,
+                                               "{bins: 160, bin_width: 0.004, start: 0.48}", 2));
+  const RenderConfig grazing = parse(quad_scene(V3(0.1, 0.05, 0.55), {0, 80, 0}, 0.6, 0.4, 0.8,
+                                                "{bins: 128, bin_width: 0.01, start: 0.5}", 4));
+  const SeedPairError f = seed_pair_error(facing), g = seed_pair_error(grazing);
+  std::printf("large triangles: seed-pair rel L2 facing %.4f, grazing %.4f\n", f.rel_l2, g.rel_l2);
+  EXPECT_LT(f.rel_l2, 0.10);
+  EXPECT_LT(g.rel_l2, 0.03);
 }
 
 TEST(Ellipsoidal, AllocationAndVisibilityGuideAcrossScanPointsLowerTheError) {

@@ -280,13 +280,21 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
     const double inv_span = 1.0 / std::max(r.max - r.min, 1e-300);
     double cdf_lo = -1.0;  // tent CDF at the current bin's lower end, carried across bins
     // Where the tent does not fit but the triangle is modelled (its tau from measured rates),
-    // its exact area in each bin (area_below at the bin's ends) instead of the uniform share:
-    // a large triangle facing a spot holds most of its area in a few bins near its minimum, and
-    // their picks at the uniform share carried many times their weight.
+    // its exact area in each bin (area_below at the bin's ends) instead of the uniform share,
+    // times the integrand's fall from the centroid's tau (where the importance was taken) to the
+    // bin's: a large triangle facing a spot holds most of its area in a few bins near its
+    // minimum, whose picks at the uniform share carried many times their weight, and across a
+    // large triangle the integrand falls as much as the area grows (area alone made a quad at
+    // 80 degrees 2x worse; with the fall it is 2x better than the uniform share).
     const bool exact = !ts.use_tent && ts.rate_model;
     const SectionSetup* st = exact ? &setup_of(i) : nullptr;
     const double inv_area = exact ? 1.0 / std::max(st->area, 1e-300) : 0.0;
     double area_lo = -1.0;  // area_below at the current bin's lower end, carried likewise
+    double tau_c = 0.0;
+    if (exact) {
+      const Triangle& tri = m_mesh.bvh.triangle(m_ids[i]);
+      tau_c = m_foci.path_length((tri.p0 + tri.p1 + tri.p2) / 3.0);
+    }
     for (int k = std::max(ts.k_first, k0); k <= std::min(ts.k_last, k1); ++k) {
       const double tau0 = std::max(0.0, m_t0 + k * m_dt), tau1 = m_t0 + (k + 1) * m_dt;
       const double lo = std::max(tau0, r.min), hi = std::min(tau1, r.max);
@@ -301,7 +309,8 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
         const double a_lo = area_lo >= 0.0 ? area_lo : area_below(*st, lo - 2.0 * st->h);
         const double a_hi = area_below(*st, hi - 2.0 * st->h);
         area_lo = a_hi;
-        share = std::max(0.0, a_hi - a_lo) * inv_area + kOverlapFloor * share;
+        share = std::max(0.0, a_hi - a_lo) * inv_area * falloff(tau_c, 0.5 * (lo + hi)) +
+                kOverlapFloor * share;
       }
       const double w = len > 0.0 ? ts.importance * share : 0.0;
       m_cands[m_fill[std::size_t(k - k0)]++] = {i, -1, w, 0.0};

@@ -34,16 +34,6 @@ constexpr double kRateUniform = 0.05;
 // is that vertex (the two are computed differently: rounding).
 constexpr double kVertexTolerance = 1e-12;
 
-// The integrand's fall with tau, as a factor relative to tau_ref: the two segments to the foci
-// give 1 / (r1 r2)^2, and r1 r2 <= (tau / 2)^2, so (tau_ref / tau)^4. Shaping tau by the area
-// alone would sample the far end of a bin as often as its area says, though it carries less:
-// on a plane facing a confocal spot across 10 cm bins (area rate ~ tau, integrand ~ tau^-8)
-// that doubled the error of the uniform density.
-double falloff(double tau_ref, double tau) {
-  const double q = tau_ref / tau;
-  return (q * q) * (q * q);
-}
-
 // Integral over [0, y^2 h] of r0 + (r1 - r0) sqrt(x / h): h (r0 y^2 + 2/3 (r1 - r0) y^3).
 double sqrt_piece_mass(double r0, double r1, double h, double y) {
   return h * y * y * (r0 + (2.0 / 3.0) * (r1 - r0) * y);
@@ -52,8 +42,8 @@ double sqrt_piece_mass(double r0, double r1, double h, double y) {
 }  // namespace
 
 // Candidate j's nodes (triangle i = its index, bin k): measured the first time it is picked, so
-// the cost grows with the samples, not with the candidates. The pick weights stay the tent's
-// (build_bins): the model shapes only the tau density inside the overlap.
+// the cost grows with the samples, not with the candidates. The pick weights stay the tent's or the
+// exact areas (build_bins): the model shapes only the tau density inside the overlap.
 void EllipsoidalConnection::apply_rate_model(std::uint32_t j, Overlap* o) {
   Candidate& c = m_cands[j];
   const TriangleState& ts = m_tri[c.index];
@@ -76,6 +66,10 @@ void EllipsoidalConnection::apply_rate_model(std::uint32_t j, Overlap* o) {
       if (n == kRatePieces && hi >= r.max) t = hi - kEndInset * len;
       EllipseSection sec;
       const double rate = compute_section(st, t, &sec) ? sec.area_rate() : 0.0;
+      // Times the integrand's fall: by the area alone the far end of a bin would be sampled as
+      // often as its area says, though it carries less (on a plane facing a confocal spot
+      // across 10 cm bins, area rate ~ tau and integrand ~ tau^-8, that doubled the error of
+      // the uniform density).
       m_rates.push_back(rate * falloff(hi, t));
     }
   }

@@ -190,6 +190,13 @@ class EllipsoidalConnection {
   // Pieces of the measured-rate model per bin: 2 pieces made a bunny render's error larger than
   // the tent's, 4 gained less than 8, 16 no more than 8.
   static constexpr int kRatePieces = 8, kRateNodes = kRatePieces + 1;
+  // The integrand's fall with tau, as a factor relative to tau_ref: the two segments to the foci
+  // give 1 / (r1 r2)^2, and r1 r2 <= (tau / 2)^2, so (tau_ref / tau)^4. It shapes the measured
+  // rates (ellipsoidal_connection_rates.cpp) and the exact-area pick weights (build_bins).
+  static double falloff(double tau_ref, double tau) {
+    const double q = tau_ref / tau;
+    return (q * q) * (q * q);
+  }
   struct TriangleState {
     Tent tent;
     double importance = 0;
