@@ -142,33 +142,38 @@ bool cut_edge(double rho, double alpha, double inside, ArcSet* arcs) {
   return arcs->count > 0;
 }
 
-// compute_section_excess on a sphere (h = 0, the confocal case): a = b = the radius r = delta / 2,
-// the section a circle of radius sqrt(r^2 - dn^2) about the foot o, and the general
-// coefficients reduce to g = (d^2 + dn^2) / r = r, c = bc = 0. Each edge's direction is the
-// setup's (it does not depend on tau): one square root per section instead of three.
-bool compute_sphere_section(const SectionSetup& s, double delta, EllipseSection* out) {
-  const double r = 0.5 * delta;
+// The section's ellipse at excess path length delta: the spheroid's semi-axes a, b, the
+// section's m1 (along a1) and m2 and its centre's offset yc along a1, and the terms the measure
+// coefficients reuse. False where the plane misses (or only touches) the spheroid. On a sphere
+// (h = 0, the confocal case) a = b = the radius r = delta / 2 and the section is the circle of
+// radius sqrt(r^2 - dn^2) about the foot o: one square root instead of three.
+struct SectionEllipse {
+  double a, b, m1, m2, yc;
+  double b2, s2, sd, d2;  // b^2, S^2, S and D^2 of the header's closed form
+};
+
+bool section_ellipse(const SectionSetup& s, double delta, SectionEllipse* e) {
   const double adn = std::abs(s.dn);
-  const double d2 = (r - adn) * (r + adn);
-  if (!(d2 > 0.0)) return false;  // the plane misses (or only touches) the sphere
-  const double d = std::sqrt(d2);
-  if (!(d > 0.0) || !std::isfinite(d)) return false;
-  out->a = r;
-  out->b = r;
-  out->m1 = d;
-  out->m2 = d;
-  out->a1 = s.a1;
-  out->a2 = s.a2;
-  out->n = s.n;
-  out->centre = s.o;
-  out->g = r;
-  out->c = 0.0;
-  out->bc = 0.0;
-  ArcSet& arcs = out->arcs;
-  arcs.set_full();
-  for (int e = 0; e < 3; ++e)
-    if (!cut_edge(d * s.en_norm[e], s.alpha[e], -s.ec[e], &arcs)) return false;
-  return arcs.count > 0;
+  if (s.sphere) {
+    const double r = 0.5 * delta;
+    const double d2 = (r - adn) * (r + adn);
+    if (!(d2 > 0.0)) return false;
+    const double d = std::sqrt(d2);
+    *e = {r, r, d, d, 0.0, r * r, r * r, r, d2};
+    return d > 0.0 && std::isfinite(d);
+  }
+  const double b2 = 0.25 * delta * (4.0 * s.h + delta);
+  if (!(b2 > 0.0)) return false;
+  const double s2 = b2 + s.h2un2;
+  const double sd = std::sqrt(s2);
+  const double d2 = (sd - adn) * (sd + adn);
+  if (!(d2 > 0.0)) return false;
+  const double b = std::sqrt(b2), d = std::sqrt(d2);
+  const double a = s.h + 0.5 * delta;
+  const double m2 = b * d / sd;
+  const double m1 = a * m2 / sd;
+  *e = {a, b, m1, m2, s.kappa / s2, b2, s2, sd, d2};
+  return m2 > 0.0 && std::isfinite(m1);
 }
 
 }  // namespace
@@ -176,32 +181,15 @@ bool compute_sphere_section(const SectionSetup& s, double delta, EllipseSection*
 double area_below(const SectionSetup& s, double delta) {
   if (s.degenerate || !(delta > s.excess_min)) return 0.0;
   if (!(delta < s.excess_max)) return s.area;
-  const double adn = std::abs(s.dn);
-  double m1, m2, yc = 0.0;
-  if (s.sphere) {  // the disc of radius sqrt(r^2 - dn^2) about o, r = delta / 2
-    const double r = 0.5 * delta;
-    const double d2 = (r - adn) * (r + adn);
-    if (!(d2 > 0.0)) return 0.0;
-    m1 = m2 = std::sqrt(d2);
-  } else {  // the section's ellipse (the formulas of compute_section_excess)
-    const double a = s.h + 0.5 * delta;
-    const double b2 = 0.25 * delta * (4.0 * s.h + delta);
-    if (!(b2 > 0.0)) return 0.0;
-    const double s2 = b2 + s.h2un2;
-    const double sd = std::sqrt(s2);
-    const double d2 = (sd - adn) * (sd + adn);
-    if (!(d2 > 0.0)) return 0.0;
-    m2 = std::sqrt(b2) * std::sqrt(d2) / sd;
-    m1 = a * m2 / sd;
-    yc = s.kappa / s2;
-  }
-  if (!(m2 > 0.0) || !std::isfinite(m1)) return 0.0;
+  SectionEllipse e;
+  if (!section_ellipse(s, delta, &e)) return 0.0;
+  // The map (x, y) -> ((x - yc) / m1, y / m2) makes the ellipse the unit circle.
   double q[3][2];
   for (int i = 0; i < 3; ++i) {
-    q[i][0] = (s.y[i][0] - yc) / m1;
-    q[i][1] = s.y[i][1] / m2;
+    q[i][0] = (s.y[i][0] - e.yc) / e.m1;
+    q[i][1] = s.y[i][1] / e.m2;
   }
-  return std::min(s.area, m1 * m2 * triangle_disc_area(q, 1.0));
+  return std::min(s.area, e.m1 * e.m2 * triangle_disc_area(q, 1.0));
 }
 
 bool compute_section(const SectionSetup& s, double tau, EllipseSection* out) {
@@ -216,42 +204,38 @@ bool compute_section_excess(const SectionSetup& s, double delta, EllipseSection*
   // is inside the spheroid (the exact minimum also covers the seed's "far side of a focus'
   // tangent plane" test, which is a weaker form of it).
   if (!(delta > s.excess_min) || !(delta < s.excess_max)) return false;
-  if (s.sphere) return compute_sphere_section(s, delta, out);
-  const double a = s.h + 0.5 * delta;
-  const double b2 = 0.25 * delta * (4.0 * s.h + delta);
-  if (!(b2 > 0.0)) return false;
-  const double b = std::sqrt(b2);
-  const double s2 = b2 + s.h2un2;
-  const double sd = std::sqrt(s2);
-  const double adn = std::abs(s.dn);
-  const double d2 = (sd - adn) * (sd + adn);
-  if (!(d2 > 0.0)) return false;  // the plane misses (or only touches) the spheroid
-  const double d = std::sqrt(d2);
-  const double m2 = b * d / sd;
-  const double m1 = a * m2 / sd;
-  if (!(m2 > 0.0) || !std::isfinite(m1)) return false;
-  const double yc = s.kappa / s2;
-
-  out->a = a;
-  out->b = b;
-  out->m1 = m1;
-  out->m2 = m2;
+  SectionEllipse e;
+  if (!section_ellipse(s, delta, &e)) return false;
+  out->a = e.a;
+  out->b = e.b;
+  out->m1 = e.m1;
+  out->m2 = e.m2;
   out->a1 = s.a1;
   out->a2 = s.a2;
   out->n = s.n;
-  out->centre = s.o + yc * s.a1;
-  const double s4 = s2 * s2;
-  out->g = a * a * (d2 * s2 + b2 * s.dn * s.dn) / (s4 * sd);
-  out->c = s.h2v2 * m2 * m2 / (s2 * sd);
-  out->bc = 2.0 * a * s.kappa * m2 / s4;
-
   ArcSet& arcs = out->arcs;
   arcs.set_full();
-  for (int e = 0; e < 3; ++e) {
-    const double wx = m1 * s.en[e][0], wy = m2 * s.en[e][1];
+  if (s.sphere) {
+    // The general coefficients reduce to g = (d^2 + dn^2) / r = r, c = bc = 0, and each edge's
+    // direction is the setup's (it does not depend on tau).
+    out->centre = s.o;
+    out->g = e.a;
+    out->c = 0.0;
+    out->bc = 0.0;
+    for (int k = 0; k < 3; ++k)
+      if (!cut_edge(e.m2 * s.en_norm[k], s.alpha[k], -s.ec[k], &arcs)) return false;
+    return arcs.count > 0;
+  }
+  out->centre = s.o + e.yc * s.a1;
+  const double s4 = e.s2 * e.s2;
+  out->g = e.a * e.a * (e.d2 * e.s2 + e.b2 * s.dn * s.dn) / (s4 * e.sd);
+  out->c = s.h2v2 * e.m2 * e.m2 / (e.s2 * e.sd);
+  out->bc = 2.0 * e.a * s.kappa * e.m2 / s4;
+  for (int k = 0; k < 3; ++k) {
+    const double wx = e.m1 * s.en[k][0], wy = e.m2 * s.en[k][1];
     const double rho = std::sqrt(wx * wx + wy * wy);
-    // Signed distance of the ellipse centre inside edge e, over the ellipse's "radius" there.
-    if (!cut_edge(rho, std::atan2(wy, wx), s.en[e][0] * yc - s.ec[e], &arcs)) return false;
+    // Signed distance of the ellipse centre inside edge k, over the ellipse's "radius" there.
+    if (!cut_edge(rho, std::atan2(wy, wx), s.en[k][0] * e.yc - s.ec[k], &arcs)) return false;
   }
   return arcs.count > 0;
 }
