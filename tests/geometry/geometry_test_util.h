@@ -188,6 +188,10 @@ inline Vec3 random_in_cube(std::mt19937_64& rng, double half) {
   return Vec3(u(rng), u(rng), u(rng));
 }
 
+inline Triangle random_triangle(std::mt19937_64& rng, double half) {
+  return {random_in_cube(rng, half), random_in_cube(rng, half), random_in_cube(rng, half)};
+}
+
 // Relative area-identity error of one configuration over the full range.
 inline double area_identity_error(const AreaIntegrator& q, const Foci& f, const Triangle& tri,
                                   double rel_tol = 1e-9) {

@@ -17,10 +17,7 @@ namespace {
 
 using test::AreaIntegrator;
 
-Triangle random_triangle(std::mt19937_64& rng, double half) {
-  return {test::random_in_cube(rng, half), test::random_in_cube(rng, half),
-          test::random_in_cube(rng, half)};
-}
+using test::random_triangle;
 
 TEST(DiscArea, ClosedFormsAndOrientation) {
   // A triangle far inside the disc: its own area, in either orientation.

@@ -11,10 +11,7 @@ namespace {
 
 using test::AreaIntegrator;
 
-Triangle random_triangle(std::mt19937_64& rng, double half) {
-  return {test::random_in_cube(rng, half), test::random_in_cube(rng, half),
-          test::random_in_cube(rng, half)};
-}
+using test::random_triangle;
 
 TEST(AreaIdentity, FullRangeRandomSpheroids) {
   std::mt19937_64 rng(1);

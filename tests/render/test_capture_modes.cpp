@@ -97,7 +97,8 @@ TEST(CaptureModes, SingleLaserPatchesAgainstQuadrature) {
     // 64 seeds: since large triangles are picked by their exact area in a bin (sampler revision
     // 14) the tilted patch's last bins, a corner of each triangle, get few samples and a skewed
     // spread; its bin 115 was 1.5 % high at z = 5.6 with 24 seeds and z = 7 with 40, and 400
-    // seeds agree with the quadrature at z = 0.24 (bins 110-115 all within z = 1.7).
+    // seeds agree with the quadrature (revision 14: bins 110-115 within z = 1.7; revision 15,
+    // whose weights also carry the integrand's fall: within z = 1.6).
     const BinStats got = replicate_pairs(c, 64)[0];
     const auto ref =
         test::PairPatchReference{1.0, 0.7, 8192}.bins(l, s, poly, {}, w.t0, w.dt, w.bins);

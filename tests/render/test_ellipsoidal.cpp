@@ -212,36 +212,12 @@ SeedPairError seed_pair_error(const RenderConfig& base) {
   return {std::sqrt(d2 / 2 / m2), p999};
 }
 
-// Per-bin mean and standard error of one scan point over `seeds` renders at exactly c's sample
-// count (replicate() varies it; here the one-sample path itself is under test).
-BinStats replicate_fixed(RenderConfig c, int seeds, int point) {
-  const int bins = c.time.bins;
-  std::vector<double> s1(bins, 0.0), s2(bins, 0.0);
-  for (int r = 0; r < seeds; ++r) {
-    c.render.seed = 2000 + r;
-    const RenderResult res = render(c, {});
-    const float* h = res.capture.H.data() + std::size_t(point) * bins;
-    for (int k = 0; k < bins; ++k) {
-      s1[k] += h[k];
-      s2[k] += double(h[k]) * h[k];
-    }
-  }
-  BinStats out{std::vector<double>(bins), std::vector<double>(bins)};
-  for (int k = 0; k < bins; ++k) {
-    out.mean[k] = s1[k] / seeds;
-    const double var =
-        std::max(0.0, (s2[k] / seeds - out.mean[k] * out.mean[k]) * seeds / (seeds - 1));
-    out.se[k] = std::sqrt(var / seeds);
-  }
-  return out;
-}
-
 TEST(Ellipsoidal, OneSamplePassSplitsSamplesAcrossPairsAndKeepsTheMean) {
   // At samples: 1 the pairs above the scan's mean get up to 4 samples per bin, split over their
   // bins by deviation; the others keep one per bin (until sampler revision 12 every pair did).
   // On the 1.2 m scan of the test below: the means are those of the uniform pass at a central
   // point (given more) and a corner (one per bin), and the capture's seed-pair error is lower
-  // (measured: 4.8 % against 9.4 %; the full-size bunny 6.3 % against 9.7 %).
+  // (measured: 4.8 % against 10.4 %; the full-size bunny 6.3 % against 9.7 %).
   const auto wide = [](const std::string& keys) {
     std::string text = low_res_bunny(8, "method: ellipsoidal, samples: 1" + keys, 320);
     const std::string narrow = "extent: [0.6, 0.6]";
@@ -250,7 +226,8 @@ TEST(Ellipsoidal, OneSamplePassSplitsSamplesAcrossPairsAndKeepsTheMean) {
   };
   const RenderConfig split = wide(""), uniform = wide(", allocation: uniform");
   for (int point : {27, 0}) {
-    const BinStats a = replicate_fixed(split, 48, point), b = replicate_fixed(uniform, 48, point);
+    // At exactly one sample (replicate varies the count unless told not to).
+    const BinStats a = replicate(split, 48, point, false), b = replicate(uniform, 48, point, false);
     expect_same_mean(a, b, "one sample, point " + std::to_string(point));
   }
   const SeedPairError e_split = seed_pair_error(split), e_uniform = seed_pair_error(uniform);
@@ -261,16 +238,16 @@ TEST(Ellipsoidal, OneSamplePassSplitsSamplesAcrossPairsAndKeepsTheMean) {
 
 TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   // Seed-pair errors of the whole capture, with and without each strategy, at equal samples,
-  // 16 x 16 scan, 5 mm bins. Measured (rel L2, tail; sampler revision 12): plain 3.19 % / 0.211,
-  // guide 3.17 % / 0.206, proportional 1.49 % / 0.458, guide + proportional 1.41 % / 0.438, guide
-  // + deviation (the default) 1.45 % / 0.335. Since closed solids' back faces are skipped (the
+  // 16 x 16 scan, 5 mm bins. Measured (rel L2, tail; sampler revision 15): plain 3.16 % / 0.211,
+  // guide 3.15 % / 0.206, proportional 1.49 % / 0.464, guide + proportional 1.42 % / 0.378, guide
+  // + deviation (the default) 1.44 % / 0.338. Since closed solids' back faces are skipped (the
   // guide had mostly found those hidden), the guide is left with one part hiding another: at
   // uniform allocation it no longer gains (revision 9: 4.9 % -> 3.3 %), with an allocation 5 %
-  // and a 4 % lighter tail (20 % with the guide's floor at 0.05, revision 11: the floor at 0.2
-  // gives that up for the worst bin, halved on the full-size bunny). Deviation, whose samples go
-  // as the estimated deviation to the power 0.85, gives a 24 % lighter tail here for 3 % of rel
-  // L2 (on the full-size bunny 2 % at 8 samples, none at 16, for 20 %). docs/rendering.md
-  // "Sample allocation" has the full-size numbers.
+  // and a 19 % lighter tail (revision 12, with the guide's floor at 0.2 and the uniform share for
+  // large triangles: 4 %; the exact-area weights of revision 14-15 brought it back). Deviation,
+  // whose samples go as the estimated deviation to the power 0.85, gives an 11 % lighter tail
+  // here for 1 % of rel L2 (on the full-size bunny 2 % at 8 samples, none at 16, for 20 %).
+  // docs/rendering.md "Sample allocation" has the full-size numbers.
   auto config = [](const std::string& keys) {
     return parse(low_res_bunny(16, "method: ellipsoidal, samples: 8" + keys, 320),
                  ELLIPSIS_SOURCE_DIR);
@@ -288,7 +265,7 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   EXPECT_LT(guide.rel_l2, 1.05 * plain.rel_l2);
   EXPECT_LT(prop.rel_l2, 0.6 * plain.rel_l2);
   EXPECT_LT(both_prop.rel_l2, prop.rel_l2);
-  EXPECT_LT(both_prop.p999, prop.p999);
+  EXPECT_LT(both_prop.p999, 0.9 * prop.p999);
   EXPECT_LT(both.rel_l2, 0.6 * plain.rel_l2);
   // The deviation allocation: a lighter tail for a few percent of rel L2.
   EXPECT_LT(both.p999, 0.92 * both_prop.p999);

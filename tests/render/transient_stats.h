@@ -26,14 +26,15 @@ struct BinStats {
 };
 
 // Mean and standard error per bin of pair `point` over `seeds` independent renders, with the
-// sample counts of replicate_pairs (below) and for the same reason.
-inline BinStats replicate(RenderConfig c, int seeds, int point = 0) {
+// sample counts of replicate_pairs (below) and for the same reason; with vary_samples false all
+// at c's own count (for a test of one sample count's own path).
+inline BinStats replicate(RenderConfig c, int seeds, int point = 0, bool vary_samples = true) {
   const int bins = c.time.bins;
   std::vector<double> s1(bins, 0), s2(bins, 0);
   const long long samples = c.render.samples;
   for (int r = 0; r < seeds; ++r) {
     c.render.seed = 1000 + r;
-    c.render.samples = samples + r % 4;
+    c.render.samples = samples + (vary_samples ? r % 4 : 0);
     const RenderResult res = render(c, {});
     const float* h = res.capture.H.data() + std::size_t(point) * bins;
     for (int k = 0; k < bins; ++k) {
