@@ -14,5 +14,5 @@ ground_truth: {enabled: false}
 bench:
   ladder:
     pathtrace: [1024, 4096, 16384, 65536, 262144, 1048576]
-    ellipsoidal: [1, 4, 16, 64, 256]
+    ellipsoidal: [1, 4, 16, 64, 256, 1024]
   reference: {method: pathtrace, samples: 16777216}

@@ -118,8 +118,6 @@ TEST(Bvh, WholeWindowScanAndTraversalReportLeafOrder) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const auto tris = random_scene(rng, 5000, 0);
   const PathLengthBvh bvh(tris);
-  std::vector<uint32_t> slot_of(bvh.size());
-  for (uint32_t s = 0; s < bvh.size(); ++s) slot_of[bvh.order()[s]] = s;
   PathLengthQuery query(bvh);
   std::vector<uint32_t> ids, want;
   std::vector<PathLengthRange> ranges;
@@ -134,7 +132,13 @@ TEST(Bvh, WholeWindowScanAndTraversalReportLeafOrder) {
                                                  {0.5 * (root.min + root.max), root.max + 1.0}};
     for (const auto& [t0, t1] : windows) {
       query.query_slots(t0, t1, &ids, &ranges, [](uint32_t) { return true; });
-      for (std::size_t i = 1; i < ids.size(); ++i) ASSERT_LT(slot_of[ids[i - 1]], slot_of[ids[i]]);
+      for (std::size_t i = 1; i < ids.size(); ++i) ASSERT_LT(ids[i - 1], ids[i]);
+      for (std::size_t i = 0; i < ids.size(); ++i) {  // the cached range is the exact one
+        const PathLengthRange exact = query.exact_slot_range(ids[i]);
+        ASSERT_EQ(ranges[i].min, exact.min);
+        ASSERT_EQ(ranges[i].max, exact.max);
+        ids[i] = bvh.order()[ids[i]];
+      }
       brute_force_path_length_query(tris, f1, f2, t0, t1, query.margin(), &want);
       std::sort(ids.begin(), ids.end());
       ASSERT_EQ(ids, want) << "p " << p << " window [" << t0 << ", " << t1 << "]";
@@ -142,7 +146,7 @@ TEST(Bvh, WholeWindowScanAndTraversalReportLeafOrder) {
     // The slot filter sees slots: keeping the even slots keeps exactly their triangles.
     query.query_slots(root.min - 1e-3, root.max + 1e-3, &ids, &ranges,
                       [](uint32_t slot) { return slot % 2 == 0; });
-    for (const uint32_t id : ids) ASSERT_EQ(slot_of[id] % 2, 0u);
+    for (const uint32_t slot : ids) ASSERT_EQ(slot % 2, 0u);
     std::size_t even_with_range = 0;
     for (uint32_t s = 0; s < bvh.size(); s += 2)
       even_with_range +=

@@ -37,13 +37,17 @@ PathLengthRange PathLengthQuery::node_bounds(uint32_t node) {
 
 PathLengthRange PathLengthQuery::slot_range(uint32_t slot) {
   if (m_slot_epoch[slot] != m_epoch) {
-    // The confocal sphere (f1 = f2) has a closed-form exact range, ~10x cheaper.
-    m_slot_range[slot] = m_foci.h == 0.0
-                             ? sphere_path_length_range(m_foci.f1, m_bvh->slot_triangle(slot))
-                             : path_length_range(m_foci.f1, m_foci.f2, m_bvh->slot_triangle(slot));
+    m_slot_range[slot] = exact_slot_range(slot);
     m_slot_epoch[slot] = m_epoch;
   }
   return m_slot_range[slot];
+}
+
+PathLengthRange PathLengthQuery::exact_slot_range(uint32_t slot) const {
+  // The confocal sphere (f1 = f2) has a closed-form exact range, ~10x cheaper.
+  const Triangle& t = m_bvh->slot_triangle(slot);
+  return m_foci.h == 0.0 ? sphere_path_length_range(m_foci.f1, t)
+                         : path_length_range(m_foci.f1, m_foci.f2, t);
 }
 
 PathLengthRange PathLengthQuery::triangle_range(uint32_t id) const {
@@ -64,12 +68,12 @@ void PathLengthQuery::query(double tau0, double tau1, std::vector<uint32_t>* ids
 void PathLengthQuery::query(double tau0, double tau1, std::vector<uint32_t>* ids,
                             std::vector<PathLengthRange>* ranges,
                             const std::function<bool(uint32_t)>& accept) {
-  if (!accept) {
-    query_slots(tau0, tau1, ids, ranges, [](uint32_t) { return true; });
-    return;
-  }
   const std::vector<uint32_t>& order = m_bvh->order();
-  query_slots(tau0, tau1, ids, ranges, [&](uint32_t slot) { return accept(order[slot]); });
+  if (!accept)
+    query_slots(tau0, tau1, ids, ranges, [](uint32_t) { return true; });
+  else
+    query_slots(tau0, tau1, ids, ranges, [&](uint32_t slot) { return accept(order[slot]); });
+  for (uint32_t& s : *ids) s = order[s];  // slots to original ids, in place
 }
 
 void brute_force_path_length_query(std::span<const Triangle> triangles, const Vec3& f1,

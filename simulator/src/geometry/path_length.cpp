@@ -162,18 +162,24 @@ PathLengthRange path_length_range(const Vec3& f1, const Vec3& f2, const Box3& bo
 }
 
 PathLengthRange path_length_bounds_fast(const Vec3& f1, const Vec3& f2, const Box3& box) {
-  // Nearest point: clamp; farthest corner: per axis the face farther from the point.
-  const Vec3 n1 = f1.cwiseMax(box.lo).cwiseMin(box.hi);
-  const Vec3 n2 = f2.cwiseMax(box.lo).cwiseMin(box.hi);
-  const Vec3 c = box.centre();
-  Vec3 g1, g2;
+  // Nearest point: clamp; farthest corner: per axis the face farther from the point. Per axis
+  // in scalars (the same operations in the same order as the vector form, so the same bits):
+  // the vector temporaries' stores and reloads stalled the cluster query of a 10^6-triangle mesh.
+  double near1 = 0.0, near2 = 0.0, far1 = 0.0, far2 = 0.0;  // squared distances
   for (int k = 0; k < 3; ++k) {
-    g1[k] = f1[k] < c[k] ? box.hi[k] : box.lo[k];
-    g2[k] = f2[k] < c[k] ? box.hi[k] : box.lo[k];
+    const double lo = box.lo[k], hi = box.hi[k], c = 0.5 * (lo + hi);
+    const double n1 = std::min(std::max(f1[k], lo), hi) - f1[k];
+    const double n2 = std::min(std::max(f2[k], lo), hi) - f2[k];
+    const double g1 = (f1[k] < c ? hi : lo) - f1[k];
+    const double g2 = (f2[k] < c ? hi : lo) - f2[k];
+    near1 += n1 * n1;
+    near2 += n2 * n2;
+    far1 += g1 * g1;
+    far2 += g2 * g2;
   }
   PathLengthRange r;
-  r.min = (n1 - f1).norm() + (n2 - f2).norm();
-  r.max = (g1 - f1).norm() + (g2 - f2).norm();
+  r.min = std::sqrt(near1) + std::sqrt(near2);
+  r.max = std::sqrt(far1) + std::sqrt(far2);
   return r;
 }
 

@@ -149,6 +149,7 @@ class EllipsoidalEstimator final : public Estimator {
       if (g.mode != CaptureMode::Confocal)
         m_laser_guide = VisibilityGuide(rays, g.lasers, m_centroid, m_mesh.diameter, budget);
     }
+    gather_slot_order();
     if (m_clustered) gather_representatives();
   }
 
@@ -194,18 +195,20 @@ class EllipsoidalEstimator final : public Estimator {
 
     // By value: the two-level choice keeps it to open clusters while the pair is sampled, after
     // this function has returned (l and s are the capture geometry's spots).
-    const auto importance_of = [this, li, si, one_leg, &l, &s](std::uint32_t id) {
-      const double ws = m_sensor_guide.weight(si, id);
+    // A triangle's importance, by its BVH leaf slot (the connection's order: its reads then run
+    // through the slot-ordered copies in order).
+    const auto importance_of = [this, li, si, one_leg, &l, &s](std::uint32_t slot) {
+      const double ws = m_sensor_guide.weight(si, slot);
       const double wl =
-          one_leg ? 1.0 : (m_laser_guide.empty() ? 1.0 : m_laser_guide.weight(li, id));
+          one_leg ? 1.0 : (m_laser_guide.empty() ? 1.0 : m_laser_guide.weight(li, slot));
       // At the guide's floor (hidden from the four anchors of a grid, or nearly): picked at a
       // fifth of the weight and its samples mostly occluded, so the cheap uniform tau model
       // will do (still p > 0: unbiased).
       const bool fine = ws > VisibilityGuide::kFloor && wl > VisibilityGuide::kFloor;
-      const Vec3& n = m_normal[id];
-      const double p = proxy(m_centroid[id], m_scene.albedo[id], l, s,
+      const Vec3& n = m_mesh.slot_normal[slot];
+      const double p = proxy(m_slot_centroid[slot], m_slot_albedo[slot], l, s,
                              [&n](const Vec3& d, double inv_len) { return n.dot(d) * inv_len; });
-      return TriangleImportance{m_mesh.area[id] * p * ws * wl, fine, ws * wl};
+      return TriangleImportance{m_mesh.slot_area[slot] * p * ws * wl, fine, ws * wl};
     };
     // A cluster's importance, for its whole area: its representative's centroid, albedo and
     // guide weights with the cluster's normal cone, read from cluster-ordered copies.
@@ -230,20 +233,35 @@ class EllipsoidalEstimator final : public Estimator {
     return true;
   }
 
+  // What a triangle's importance reads, in the BVH's leaf order (ConnectionMesh): centroids,
+  // albedos, and the guides (the same weights bit for bit, VisibilityGuide::subset).
+  void gather_slot_order() {
+    const std::vector<std::uint32_t>& order = m_bvh.order();
+    m_slot_centroid.reserve(order.size());
+    m_slot_albedo.reserve(order.size());
+    for (const std::uint32_t id : order) {
+      m_slot_centroid.push_back(m_centroid[id]);
+      m_slot_albedo.push_back(m_scene.albedo[id]);
+    }
+    m_sensor_guide = m_sensor_guide.subset(order);
+    m_laser_guide = m_laser_guide.subset(order);
+  }
+
   // The clusters' representatives (ConnectionMesh::Cluster) and the guides restricted to them,
   // in cluster order: a pair's setup reads one of each per cluster, in order.
   void gather_representatives() {
-    std::vector<std::uint32_t> ids;
+    std::vector<std::uint32_t> slot_of(m_bvh.size()), slots;
+    for (std::uint32_t s = 0; s < m_bvh.size(); ++s) slot_of[m_bvh.order()[s]] = s;
     for (const ConnectionMesh::Cluster& cl : m_mesh.clusters) {
       const std::uint32_t id = cl.representative;
-      ids.push_back(id);
+      slots.push_back(slot_of[id]);
       m_representatives.push_back(
           {m_centroid[id], cl.normal, cl.cone_cos, cl.cone_sin, m_scene.albedo[id], cl.area});
     }
     // (Counting a cluster visible where any of its triangles is, instead of its representative,
     // made a 940,544-triangle bunny's error 2 % larger at 8 samples.)
-    m_cluster_sensor_guide = m_sensor_guide.subset(ids);
-    m_cluster_laser_guide = m_laser_guide.subset(ids);
+    m_cluster_sensor_guide = m_sensor_guide.subset(slots);  // the guides are in slot order
+    m_cluster_laser_guide = m_laser_guide.subset(slots);
   }
 
   // The allocation weights of the pair conn was set up for, per bin from its first, into
@@ -359,7 +377,7 @@ class EllipsoidalEstimator final : public Estimator {
     } else {
       const std::size_t nt = conn.query(l.p, s.p, t0, dt, k0, k1, Culling::BackFaces);
       for (std::size_t i = 0; i < nt; ++i) {
-        const TriangleImportance r = importance_of(conn.triangle(i));
+        const TriangleImportance r = importance_of(conn.slot(i));
         conn.set_importance(i, r.importance, r.fine_model, r.visible_share);
       }
     }
@@ -452,12 +470,15 @@ class EllipsoidalEstimator final : public Estimator {
   PathLengthBvh m_bvh;
   ConnectionMesh m_mesh;
   mutable tbb::enumerable_thread_specific<Scratch> m_scratch;
-  std::vector<Vec3> m_normal, m_centroid;
+  std::vector<Vec3> m_normal, m_centroid;  // by original id
+  std::vector<Vec3> m_slot_centroid;       // in the BVH's leaf order (gather_slot_order)
+  std::vector<double> m_slot_albedo;
   EllipsoidalOptions::Allocation m_allocation = EllipsoidalOptions::Allocation::Deviation;
-  bool m_clustered = false;                       // render.cluster_above: the two-level choice
-  bool m_pair_allocation = true;                  // render.pair_allocation
-  double m_weight_per_bin = 0.0;                  // its reference (0: off)
-  VisibilityGuide m_sensor_guide, m_laser_guide;  // the laser guide only for l != s
+  bool m_clustered = false;       // render.cluster_above: the two-level choice
+  bool m_pair_allocation = true;  // render.pair_allocation
+  double m_weight_per_bin = 0.0;  // its reference (0: off)
+  // In the BVH's leaf order; the laser guide only for l != s.
+  VisibilityGuide m_sensor_guide, m_laser_guide;
   // Clusters (m_clustered): each one's representative triangle and normal cone, and the guides
   // restricted to the representatives in cluster order (VisibilityGuide::subset).
   struct Representative {

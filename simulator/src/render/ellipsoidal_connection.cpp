@@ -64,17 +64,23 @@ ConnectionMesh::ConnectionMesh(const PathLengthBvh& b, const std::vector<std::in
   const std::size_t n = bvh.size();
   area.reserve(n);
   diameter.reserve(n);
-  edge_length2.reserve(n);
   for (std::size_t f = 0; f < n; ++f) {
     const Triangle& t = bvh.triangle(std::uint32_t(f));
     area.push_back(t.area());
     diameter.push_back(t.diameter());
-    edge_length2.push_back(
-        {(t.p1 - t.p0).squaredNorm(), (t.p2 - t.p1).squaredNorm(), (t.p0 - t.p2).squaredNorm()});
   }
   slot_normal.reserve(n);
-  for (std::size_t s = 0; s < n; ++s)
-    slot_normal.push_back(bvh.slot_triangle(std::uint32_t(s)).normal());
+  slot_area.reserve(n);
+  slot_diameter.reserve(n);
+  slot_edge_length2.reserve(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    const Triangle& t = bvh.slot_triangle(std::uint32_t(s));
+    slot_normal.push_back(t.normal());
+    slot_area.push_back(area[bvh.order()[s]]);
+    slot_diameter.push_back(diameter[bvh.order()[s]]);
+    slot_edge_length2.push_back(
+        {(t.p1 - t.p0).squaredNorm(), (t.p2 - t.p1).squaredNorm(), (t.p0 - t.p2).squaredNorm()});
+  }
   slot_side.assign(n, 0);
   if (!solid_side.empty())
     for (std::size_t s = 0; s < n; ++s) slot_side[s] = solid_side.at(bvh.order()[s]);
@@ -139,6 +145,7 @@ void EllipsoidalConnection::begin_window(const Vec3& f1, const Vec3& f2, double 
   m_setups.clear();
   m_rates.clear();
   m_ids.clear();
+  m_slots.clear();
   m_ranges.clear();
   m_tri.clear();
   m_clustered = false;
@@ -152,11 +159,13 @@ std::size_t EllipsoidalConnection::query(const Vec3& f1, const Vec3& f2, double 
   if (k0 > k1) return 0;
   const double tau0 = std::max(0.0, t0 + k0 * dt), tau1 = t0 + (k1 + 1) * dt;
   if (culling != Culling::None) {
-    m_query.query_slots(tau0, tau1, &m_ids, &m_ranges,
+    m_query.query_slots(tau0, tau1, &m_slots, &m_ranges,
                         [&](std::uint32_t slot) { return !culled(slot); });
   } else {
-    m_query.query_slots(tau0, tau1, &m_ids, &m_ranges, [](std::uint32_t) { return true; });
+    m_query.query_slots(tau0, tau1, &m_slots, &m_ranges, [](std::uint32_t) { return true; });
   }
+  m_ids.resize(m_slots.size());
+  for (std::size_t i = 0; i < m_slots.size(); ++i) m_ids[i] = m_mesh.bvh.order()[m_slots[i]];
   m_tri.assign(m_ids.size(), TriangleState{});
   const double inv_dt = 1.0 / dt;
   for (std::size_t i = 0; i < m_ids.size(); ++i) {
@@ -194,12 +203,12 @@ void EllipsoidalConnection::set_triangle_importance(std::size_t i, double import
 // to f1, f2); the exact distance is computed only when the test falls between the two.
 bool EllipsoidalConnection::small_against_foci(std::size_t i, const std::array<double, 3>& r1,
                                                const std::array<double, 3>& r2) const {
-  const std::uint32_t id = m_ids[i];
-  const double diam = m_mesh.diameter[id];
+  const std::uint32_t slot = m_slots[i];
+  const double diam = m_mesh.slot_diameter[slot];
   const double v = std::min({r1[0], r1[1], r1[2], r2[0], r2[1], r2[2]});
   if (diam < kTentSmall * (v - diam)) return true;
   if (!(diam < kTentSmall * v)) return false;
-  const Triangle& tri = m_mesh.bvh.triangle(id);
+  const Triangle& tri = m_mesh.bvh.slot_triangle(slot);
   const Vec3 &f1 = m_foci.f1, &f2 = m_foci.f2;
   // The sphere's exact range is 2 x the closest distance (geometry/closest_point.h), so half its
   // minimum is that distance bit for bit (unless it was clamped to the maximum).
@@ -211,8 +220,8 @@ bool EllipsoidalConnection::small_against_foci(std::size_t i, const std::array<d
 
 void EllipsoidalConnection::model_tau(std::size_t i) {
   TriangleState& ts = m_tri[i];
-  const std::uint32_t id = m_ids[i];
-  const Triangle& tri = m_mesh.bvh.triangle(id);
+  const std::uint32_t slot = m_slots[i];
+  const Triangle& tri = m_mesh.bvh.slot_triangle(slot);
   const Vec3 &f1 = m_foci.f1, &f2 = m_foci.f2;
   const std::array<double, 3> r1{(tri.p0 - f1).norm(), (tri.p1 - f1).norm(), (tri.p2 - f1).norm()};
   const std::array<double, 3> r2 =
@@ -220,16 +229,18 @@ void EllipsoidalConnection::model_tau(std::size_t i) {
           ? r1
           : std::array<double, 3>{(tri.p0 - f2).norm(), (tri.p1 - f2).norm(), (tri.p2 - f2).norm()};
   const std::array<double, 3> d{r1[0] + r2[0], r1[1] + r2[1], r1[2] + r2[2]};
-  std::array<double, 3> g = d;
-  std::sort(g.begin(), g.end());
-  ts.tent = Tent(g[0], g[1], g[2]);
+  // The vertex values sorted (a three-element network: the same values as std::sort, without
+  // its loop and branches).
+  const double lo = std::min(d[0], d[1]), hi = std::max(d[0], d[1]);
+  const double mid = std::max(lo, d[2]);
+  ts.tent = Tent(std::min(lo, d[2]), std::min(mid, hi), std::max(mid, hi));
   const Tent& tent = ts.tent;
   ts.use_tent = tent.width() > 1e-9 * tent.g2 &&
                 tent.g0 - m_ranges[i].min <= kTentMinGap * tent.width() &&
                 small_against_foci(i, r1, r2);
   if (!ts.use_tent) return;
   // The uniform share grows with the tent's largest edge-midpoint deficit relative to its width.
-  const auto& l2 = m_mesh.edge_length2[id];
+  const auto& l2 = m_mesh.slot_edge_length2[slot];
   double worst = 0.0;
   for (int e = 0; e < 3; ++e) {
     const int a = e, b = (e + 1) % 3;
@@ -292,7 +303,7 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
     double area_lo = -1.0;  // area_below at the current bin's lower end, carried likewise
     double tau_c = 0.0;
     if (exact) {
-      const Triangle& tri = m_mesh.bvh.triangle(m_ids[i]);
+      const Triangle& tri = m_mesh.bvh.slot_triangle(m_slots[i]);
       tau_c = m_foci.path_length((tri.p0 + tri.p1 + tri.p2) / 3.0);
     }
     for (int k = std::max(ts.k_first, k0); k <= std::min(ts.k_last, k1); ++k) {
@@ -377,7 +388,7 @@ const SectionSetup& EllipsoidalConnection::setup_of(std::size_t i) {
   TriangleState& ts = m_tri[i];
   if (ts.setup < 0) {
     ts.setup = std::int32_t(m_setups.size());
-    m_setups.push_back(prepare_section(m_foci, m_mesh.bvh.triangle(m_ids[i])));
+    m_setups.push_back(prepare_section(m_foci, m_mesh.bvh.slot_triangle(m_slots[i])));
   }
   return m_setups[std::size_t(ts.setup)];
 }

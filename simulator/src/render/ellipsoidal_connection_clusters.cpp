@@ -118,12 +118,14 @@ std::size_t EllipsoidalConnection::query_clusters(
   const double hi = t0 + (k1 + 1) * dt + m_query.margin();
   const double inv_dt = 1.0 / dt;
   for (std::uint32_t c = 0; c < m_mesh.clusters.size(); ++c) {
+    // Culled first (about half of a closed mesh's clusters, whose range is then not needed).
+    if (cluster_culled(m_mesh.clusters[c])) continue;
     // The box's range holds every triangle's exact range (conservative bounds), widened by the
     // query's rounding margin as the one-level query's test is.
     PathLengthRange r = path_length_bounds_fast(f1, f2, m_mesh.clusters[c].box);
     r.min -= m_query.margin();
     r.max += m_query.margin();
-    if (!r.meets(lo, hi) || cluster_culled(m_mesh.clusters[c])) continue;
+    if (!r.meets(lo, hi)) continue;
     m_cluster_ids.push_back(c);
     m_cluster_ranges.push_back(r);
     ClusterState st;
@@ -199,8 +201,8 @@ void EllipsoidalConnection::build_cluster_choices() {
       // one's upper end (the same expression), so its CDF is carried.
       const double c_lo = cdf_lo >= 0.0 ? cdf_lo : bump.cdf(lo), c_hi = bump.cdf(hi);
       cdf_lo = c_hi;
-      const double share = kClusterUniformShare * len * inv_span +
-                           (1.0 - kClusterUniformShare) * (c_hi - c_lo);
+      const double share =
+          kClusterUniformShare * len * inv_span + (1.0 - kClusterUniformShare) * (c_hi - c_lo);
       const double w = len > 0.0 ? m_cluster_importance[i] * share : 0.0;
       m_cands[m_fill[std::size_t(k - m_k0)]++] = {std::uint32_t(i), -1, w, 0.0};
       m_bin_weight[std::size_t(k - m_k0)] += w;
@@ -219,8 +221,7 @@ void EllipsoidalConnection::open_cluster(std::size_t c) {
   const std::uint32_t first = std::uint32_t(m_ids.size());
   for (std::uint32_t slot = cl.slot_begin; slot < cl.slot_end; ++slot) {
     if (culled(slot)) continue;
-    const std::uint32_t id = m_mesh.bvh.order()[slot];
-    const PathLengthRange r = m_query.triangle_range(id);
+    const PathLengthRange r = m_query.exact_slot_range(slot);
     if (!r.meets(lo, hi)) continue;
     add_triangle(slot, r);
   }
@@ -234,15 +235,15 @@ void EllipsoidalConnection::open_cluster(std::size_t c) {
 }
 
 void EllipsoidalConnection::add_triangle(std::uint32_t slot, const PathLengthRange& range) {
-  const std::uint32_t id = m_mesh.bvh.order()[slot];
-  m_ids.push_back(id);
+  m_ids.push_back(m_mesh.bvh.order()[slot]);
+  m_slots.push_back(slot);
   m_ranges.push_back(range);
   TriangleState ts;
   const double inv_dt = 1.0 / m_dt;
   ts.k_first = std::max(m_k0, int(std::floor((range.min - m_t0) * inv_dt)));
   ts.k_last = std::min(m_k1, int(std::floor((range.max - m_t0) * inv_dt)));
   m_tri.push_back(ts);
-  const TriangleImportance imp = m_triangle_importance(id);
+  const TriangleImportance imp = m_triangle_importance(slot);
   set_triangle_importance(m_ids.size() - 1, imp.importance, imp.fine_model, imp.visible_share);
 }
 

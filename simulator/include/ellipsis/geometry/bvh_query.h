@@ -43,15 +43,18 @@ class PathLengthQuery {
   // exact range is computed (a caller that knows a triangle cannot matter saves its range).
   void query(double tau0, double tau1, std::vector<uint32_t>* ids,
              std::vector<PathLengthRange>* ranges, const std::function<bool(uint32_t)>& accept);
-  // The same with the filter on leaf slots, `accept_slot(slot)` (inlined: the hot path of the
-  // ellipsoidal estimator, whose per-slot data lie in leaf order). When the window holds the
+  // The same in leaf slots: *slots (ascending) instead of ids, filtered by `accept_slot(slot)`
+  // (inlined: the hot path of the ellipsoidal estimator, whose per-triangle data lie in leaf
+  // order, so that a scan point's reads run through memory in order). When the window holds the
   // root's whole range every node meets it: the leaves are then scanned in order without node
   // tests (the depth-first order visits them in that order too, so the output is the same).
   template <class AcceptSlot>
-  void query_slots(double tau0, double tau1, std::vector<uint32_t>* ids,
+  void query_slots(double tau0, double tau1, std::vector<uint32_t>* slots,
                    std::vector<PathLengthRange>* ranges, AcceptSlot&& accept_slot);
   // Exact range of triangle `id` (original id) for the current foci.
   PathLengthRange triangle_range(uint32_t id) const;
+  // The same for the triangle in leaf slot `slot` (not cached; the same bits as slot_range).
+  PathLengthRange exact_slot_range(uint32_t slot) const;
 
  private:
   PathLengthRange node_bounds(uint32_t node);
@@ -71,9 +74,9 @@ class PathLengthQuery {
 };
 
 template <class AcceptSlot>
-void PathLengthQuery::query_slots(double tau0, double tau1, std::vector<uint32_t>* ids,
+void PathLengthQuery::query_slots(double tau0, double tau1, std::vector<uint32_t>* slots,
                                   std::vector<PathLengthRange>* ranges, AcceptSlot&& accept_slot) {
-  ids->clear();
+  slots->clear();
   ranges->clear();
   const auto& nodes = m_bvh->nodes();
   if (nodes.empty() || m_epoch == 0) return;
@@ -83,7 +86,7 @@ void PathLengthQuery::query_slots(double tau0, double tau1, std::vector<uint32_t
       if (!accept_slot(s)) continue;
       const PathLengthRange r = slot_range(s);
       if (!r.meets(lo, hi)) continue;
-      ids->push_back(m_bvh->order()[s]);
+      slots->push_back(s);
       ranges->push_back(r);
     }
   };

@@ -70,11 +70,14 @@ struct ConnectionMesh {
   explicit ConnectionMesh(const PathLengthBvh& bvh,
                           const std::vector<std::int8_t>& solid_side = {});
   const PathLengthBvh& bvh;
-  std::vector<double> area, diameter;
-  std::vector<std::array<double, 3>> edge_length2;  // |p1-p0|^2, |p2-p1|^2, |p0-p2|^2
-  std::vector<Vec3> slot_normal;                    // unit normals in the BVH's leaf order
-  std::vector<std::int8_t> slot_side;               // solid_side in leaf order
-  std::vector<Cluster> clusters;                    // a cut of the BVH, in leaf order
+  std::vector<double> area, diameter;  // by original id
+  // In the BVH's leaf order (a scan point's setup reads them in that order: on 10^6 triangles
+  // reads by original id missed the cache on nearly every triangle of an opened cluster):
+  std::vector<Vec3> slot_normal;                         // unit normals
+  std::vector<double> slot_area, slot_diameter;          // area and diameter
+  std::vector<std::array<double, 3>> slot_edge_length2;  // |p1-p0|^2, |p2-p1|^2, |p0-p2|^2
+  std::vector<std::int8_t> slot_side;                    // solid_side
+  std::vector<Cluster> clusters;                         // a cut of the BVH, in leaf order
 };
 
 // The highest BVH nodes with at most kClusterTriangles triangles, in leaf order (for
@@ -83,8 +86,8 @@ std::vector<ConnectionMesh::Cluster> cut_clusters(const PathLengthBvh& bvh,
                                                   const std::vector<double>& area,
                                                   const std::vector<Vec3>& slot_normal);
 
-// What the caller knows of one triangle (original id) when a cluster opens: the arguments of
-// set_importance.
+// What the caller knows of one triangle (by its BVH leaf slot) when a cluster opens: the
+// arguments of set_importance.
 struct TriangleImportance {
   double importance = 0;
   bool fine_model = true;
@@ -120,6 +123,7 @@ class EllipsoidalConnection {
   std::size_t query(const Vec3& f1, const Vec3& f2, double t0, double dt, int k0, int k1,
                     Culling culling = Culling::None);
   std::uint32_t triangle(std::size_t i) const { return m_ids[i]; }
+  std::uint32_t slot(std::size_t i) const { return m_slots[i]; }  // its BVH leaf slot
   const PathLengthRange& range(std::size_t i) const { return m_ranges[i]; }
   // importance >= 0 (0: the triangle cannot contribute, e.g. the opaque rule); fine_model false
   // makes its tau density uniform (for triangles the caller expects to contribute little).
@@ -128,9 +132,10 @@ class EllipsoidalConnection {
   void set_importance(std::size_t i, double importance, bool fine_model = true,
                       double visible_share = 1.0);
 
-  // Two-level step 1: the clusters whose conservative range meets the window; their triangles
-  // come from `triangle_importance` when a sample first picks them. Then set_importance(i, ...)
-  // sets cluster i's importance (fine_model is ignored), and build() makes the cluster choices.
+  // Two-level step 1: the clusters whose conservative range meets the window; their triangles'
+  // importance comes from `triangle_importance(slot)` when a sample first picks them. Then
+  // set_importance(i, ...) sets cluster i's importance (fine_model is ignored), and build() makes
+  // the cluster choices.
   std::size_t query_clusters(const Vec3& f1, const Vec3& f2, double t0, double dt, int k0, int k1,
                              Culling culling,
                              std::function<TriangleImportance(std::uint32_t)> triangle_importance);
@@ -253,6 +258,7 @@ class EllipsoidalConnection {
   double m_t0 = 0, m_dt = 1;
   int m_k0 = 0, m_k1 = -1;
   std::vector<std::uint32_t> m_ids;       // triangles that can reach the window
+  std::vector<std::uint32_t> m_slots;     // their BVH leaf slots, parallel to m_ids
   std::vector<PathLengthRange> m_ranges;  // their exact ranges, parallel to m_ids
   std::vector<TriangleState> m_tri;       // parallel to m_ids
   std::vector<Candidate> m_cands;         // every bin's candidates, CSR by m_bin_cands
