@@ -14,5 +14,7 @@ ground_truth: {enabled: false}
 bench:
   ladder:
     pathtrace: [1024, 4096, 16384, 65536, 262144, 1048576]
-    ellipsoidal: [1, 4, 16, 64, 256, 1024]
+    ellipsoidal: [1, 4, 16, 64, 256, 1024, 2048]
   reference: {method: pathtrace, samples: 16777216}
+  # Its rungs are short (0.03-1.2 s): 3 seeds each, so that a rung's error is not one seed's.
+  repeats: 3

@@ -67,6 +67,17 @@ TEST(EllipsoidalClusters, CutCoversEveryTriangleOnceWithItsAreaMoments) {
       lowest = std::min(lowest, cl.normal.dot(bvh.slot_triangle(s).normal()));
     EXPECT_NEAR(lowest, cl.cone_cos, 1e-12);
     EXPECT_GT(cl.cone_cos, 0.5);  // a sphere's 16 neighbouring facets bend by far less than 60 deg
+    // The normal moment against the sum it stands for: a^T M b = sum area (n.a)(n.b).
+    for (int k = 0; k < 2; ++k) {
+      const Vec3 a = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized();
+      const Vec3 b = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized();
+      double sum = 0.0;
+      for (std::uint32_t s = cl.slot_begin; s < cl.slot_end; ++s) {
+        const Vec3 n = bvh.slot_triangle(s).normal();
+        sum += mesh.area[bvh.order()[s]] * n.dot(a) * n.dot(b);
+      }
+      EXPECT_NEAR(a.dot(cl.normal_moment * b), sum, 1e-12 * cl.area);
+    }
   }
   EXPECT_EQ(next, bvh.size());
   // The axis is the area-weighted mean normal: for a flat quad, the quad's normal, cone 0.

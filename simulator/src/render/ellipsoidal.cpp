@@ -83,6 +83,16 @@ constexpr double kMinVisibleShare = 1e-3;
 // costs 12 % of rel L2, 0.75 35 %.
 constexpr double kTailExponent = 0.85;
 
+// A cluster's cosine product is the area-weighted mean over its triangles from its normal
+// moment, floored at this share of the product at its normal cone's best-facing normal (an
+// upper bound of every triangle's): the mean is exact where every term is >= 0, and the floor
+// caps what a cluster whose terms cancel (l and s on opposite sides of some of its triangles)
+// can lose. On the 940,544-triangle bunny (16 x 16, 8 samples, 2 seeds against its 2 x 256
+// reference) rel L2 3.26 % with the cone's product alone, 2.44 % with the mean (floor 0.03 or
+// 0.1; 0.3: 2.49 %), 2.49 % with the exact sum of the triangles' importances, at the same time;
+// the one-level choice on that mesh 1.70 % in 4.8x the time.
+constexpr double kConeShare = 0.1;
+
 // render.pair_allocation: a pair's samples per bin stay within these shares of render.samples
 // (a pair whose guess is far off still gets a fair share), and the reference is the mean over
 // one pair in kPairProbeShare, between kMinPairProbes and kMaxPairProbes, spread over the
@@ -206,27 +216,31 @@ class EllipsoidalEstimator final : public Estimator {
       // will do (still p > 0: unbiased).
       const bool fine = ws > VisibilityGuide::kFloor && wl > VisibilityGuide::kFloor;
       const Vec3& n = m_mesh.slot_normal[slot];
-      const double p = proxy(m_slot_centroid[slot], m_slot_albedo[slot], l, s,
-                             [&n](const Vec3& d, double inv_len) { return n.dot(d) * inv_len; });
+      const auto cosines = [&n](const Vec3& dl, double il, const Vec3& ds, double is) {
+        return n.dot(dl) * il * (n.dot(ds) * is);
+      };
+      const double p = proxy(m_slot_centroid[slot], m_slot_albedo[slot], l, s, cosines);
       return TriangleImportance{m_mesh.slot_area[slot] * p * ws * wl, fine, ws * wl};
     };
     // A cluster's importance, for its whole area: its representative's centroid, albedo and
-    // guide weights with the cluster's normal cone, read from cluster-ordered copies.
+    // guide weights, read from cluster-ordered copies, and the area-weighted mean of its
+    // triangles' cosine products from its normal moment (ConnectionMesh::Cluster), floored at
+    // kConeShare of the product at the best-facing normal of its normal cone.
     const auto cluster_importance_of = [this, si, li, one_leg, &l, &s](std::uint32_t c) {
       const Representative& r = m_representatives[c];
       const double ws = m_cluster_sensor_guide.weight(si, c);
       const double wl =
           one_leg ? 1.0 : (m_laser_guide.empty() ? 1.0 : m_cluster_laser_guide.weight(li, c));
-      // The cosines at the cluster's best-facing normal (its normal cone), not the
-      // representative's: a cluster across a fold or a silhouette has triangles facing the spots
-      // where its largest one is edge-on (on a 940,544-triangle bunny such a cluster, picked at
-      // 1/1000 of its neighbours' weight, made a bin 5000x its reference).
       const auto facing = [&r](const Vec3& d, double inv_len) {
         const double a = std::min(1.0, std::abs(r.normal.dot(d)) * inv_len);
         if (r.cone_cos <= a) return 1.0;  // the direction is inside the cone (or its mirror)
         return a * r.cone_cos + std::sqrt(1.0 - a * a) * r.cone_sin;
       };
-      return TriangleImportance{r.area * proxy(r.centroid, r.albedo, l, s, facing) * ws * wl, true,
+      const auto cosines = [&r, &facing](const Vec3& dl, double il, const Vec3& ds, double is) {
+        const double mean = std::abs(dl.dot(r.normal_moment * ds)) * il * is / r.area;
+        return std::max(mean, kConeShare * facing(dl, il) * facing(ds, is));
+      };
+      return TriangleImportance{r.area * proxy(r.centroid, r.albedo, l, s, cosines) * ws * wl, true,
                                 ws * wl};
     };
     build_choice(conn, l, s, t0, dt, k0, k1, importance_of, cluster_importance_of);
@@ -255,8 +269,8 @@ class EllipsoidalEstimator final : public Estimator {
     for (const ConnectionMesh::Cluster& cl : m_mesh.clusters) {
       const std::uint32_t id = cl.representative;
       slots.push_back(slot_of[id]);
-      m_representatives.push_back(
-          {m_centroid[id], cl.normal, cl.cone_cos, cl.cone_sin, m_scene.albedo[id], cl.area});
+      m_representatives.push_back({m_centroid[id], cl.normal, cl.cone_cos, cl.cone_sin,
+                                   cl.normal_moment, m_scene.albedo[id], cl.area});
     }
     // (Counting a cluster visible where any of its triangles is, instead of its representative,
     // made a 940,544-triangle bunny's error 2 % larger at 8 samples.)
@@ -438,16 +452,16 @@ class EllipsoidalEstimator final : public Estimator {
 
   // Integrand proxy for picking triangles: f at the centroid with floors on the cosines, so it
   // is positive for every candidate on the right side (the exact f is used in the estimate).
-  // (A triangle's centroid and albedo; facing(d, 1 / |d|) the cosine of its normal with d.)
-  template <class Facing>
+  // (A triangle's centroid and albedo; cosines(dl, 1 / |dl|, ds, 1 / |ds|) the product of the
+  // cosines of its normal with dl and ds.)
+  template <class Cosines>
   static double proxy(const Vec3& centroid, double albedo, const WallSpot& l, const WallSpot& s,
-                      const Facing& facing) {
+                      const Cosines& cosines) {
     const Vec3 dl = centroid - l.p, ds = centroid - s.p;
     const double dl2 = dl.squaredNorm(), ds2 = l.p == s.p ? dl2 : ds.squaredNorm();
     const double il = 1.0 / std::sqrt(dl2), is = l.p == s.p ? il : 1.0 / std::sqrt(ds2);
     const double cl = std::max(l.n.dot(dl) * il, 1e-2), cs = std::max(s.n.dot(ds) * is, 1e-2);
-    const double cxl = facing(dl, il), cxs = facing(ds, is);
-    return albedo * cl * cs * (std::abs(cxl * cxs) + 1e-4) / (dl2 * ds2);
+    return albedo * cl * cs * (std::abs(cosines(dl, il, ds, is)) + 1e-4) / (dl2 * ds2);
   }
 
   // V(l, x) V(x, s), each leg skipped where it is provably free.
@@ -483,10 +497,11 @@ class EllipsoidalEstimator final : public Estimator {
   // restricted to the representatives in cluster order (VisibilityGuide::subset).
   struct Representative {
     Vec3 centroid;
-    Vec3 normal;                // the cluster's normal cone: its axis,
-    double cone_cos, cone_sin;  // the cosine and sine of its half-angle
-    double albedo;              // the representative's
-    double area;                // the cluster's
+    Vec3 normal;                    // the cluster's normal cone: its axis,
+    double cone_cos, cone_sin;      // the cosine and sine of its half-angle
+    Eigen::Matrix3d normal_moment;  // sum of area x n n^T
+    double albedo;                  // the representative's
+    double area;                    // the cluster's
   };
   std::vector<Representative> m_representatives;
   VisibilityGuide m_cluster_sensor_guide, m_cluster_laser_guide;

@@ -31,12 +31,16 @@ void node_slots(const PathLengthBvh& bvh, std::uint32_t node, std::vector<std::u
   (*end)[node] = (*end)[nd.offset];
 }
 
-// The cone of the cluster's normals (ConnectionMesh::Cluster::normal, cone_cos, cone_sin).
+// The cone of the cluster's normals (ConnectionMesh::Cluster::normal, cone_cos, cone_sin) and
+// their moment (normal_moment).
 void normal_cone(const PathLengthBvh& bvh, const std::vector<double>& area,
                  const std::vector<Vec3>& slot_normal, ConnectionMesh::Cluster* c) {
   Vec3 sum = Vec3::Zero();
-  for (std::uint32_t s = c->slot_begin; s < c->slot_end; ++s)
-    sum += area[bvh.order()[s]] * slot_normal[s];
+  for (std::uint32_t s = c->slot_begin; s < c->slot_end; ++s) {
+    const double a = area[bvh.order()[s]];
+    sum += a * slot_normal[s];
+    c->normal_moment += a * slot_normal[s] * slot_normal[s].transpose();
+  }
   const double n = sum.norm();
   if (!(n > 1e-12 * c->area)) {  // normals that cancel (a folded cluster): every direction
     c->cone_cos = -1.0;

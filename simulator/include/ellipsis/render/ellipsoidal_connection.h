@@ -63,6 +63,9 @@ struct ConnectionMesh {
     // and sine of the half-angle holding every normal (cone_cos = -1: all directions).
     Vec3 normal = Vec3::UnitZ();
     double cone_cos = 1, cone_sin = 0;
+    // sum over its triangles of area x n n^T: for unit directions a, b, a^T moment b is the
+    // area-weighted sum of the cosines' product (n.a)(n.b), exactly where no term is negative.
+    Eigen::Matrix3d normal_moment = Eigen::Matrix3d::Zero();
     std::int8_t side = 0;  // its triangles' common slot_side (0: mixed, or not a solid's)
   };
   // solid_side: per original id, +1 / -1 where the triangle bounds a closed solid with its
