@@ -153,14 +153,15 @@ class EllipsoidalEstimator final : public Estimator {
     // shortcut, so the shortcuts change no random decision (tests compare them sample for
     // sample). A planar scene needs none: every centroid is visible, the weights would all be 1.
     const long long guide_rays = ellipsoidal_options(config).guide_rays;
-    if (m_visibility != VisibilityMode::None && !coplanar_scene() && guide_rays > 0) {
+    const bool guided = m_visibility != VisibilityMode::None && !coplanar_scene() && guide_rays > 0;
+    if (guided) {
       const double budget = double(guide_rays);
       m_sensor_guide = VisibilityGuide(rays, g.sensors, m_centroid, m_mesh.diameter, budget);
       if (g.mode != CaptureMode::Confocal)
         m_laser_guide = VisibilityGuide(rays, g.lasers, m_centroid, m_mesh.diameter, budget);
     }
     gather_slot_order();
-    if (m_clustered) gather_representatives();
+    if (m_clustered) gather_representatives(guided ? double(guide_rays) : 0.0);
   }
 
   const char* name() const override { return "ellipsoidal"; }
@@ -229,8 +230,7 @@ class EllipsoidalEstimator final : public Estimator {
     const auto cluster_importance_of = [this, si, li, one_leg, &l, &s](std::uint32_t c) {
       const Representative& r = m_representatives[c];
       const double ws = m_cluster_sensor_guide.weight(si, c);
-      const double wl =
-          one_leg ? 1.0 : (m_laser_guide.empty() ? 1.0 : m_cluster_laser_guide.weight(li, c));
+      const double wl = one_leg ? 1.0 : m_cluster_laser_guide.weight(li, c);  // 1 without a guide
       const auto facing = [&r](const Vec3& d, double inv_len) {
         const double a = std::min(1.0, std::abs(r.normal.dot(d)) * inv_len);
         if (r.cone_cos <= a) return 1.0;  // the direction is inside the cone (or its mirror)
@@ -263,19 +263,26 @@ class EllipsoidalEstimator final : public Estimator {
 
   // The clusters' representatives (ConnectionMesh::Cluster) and the guides restricted to them,
   // in cluster order: a pair's setup reads one of each per cluster, in order.
-  void gather_representatives() {
-    std::vector<std::uint32_t> slot_of(m_bvh.size()), slots;
-    for (std::uint32_t s = 0; s < m_bvh.size(); ++s) slot_of[m_bvh.order()[s]] = s;
+  void gather_representatives(double guide_rays) {
+    std::vector<Vec3> centroids;
+    std::vector<double> diameters;
     for (const ConnectionMesh::Cluster& cl : m_mesh.clusters) {
       const std::uint32_t id = cl.representative;
-      slots.push_back(slot_of[id]);
+      centroids.push_back(m_centroid[id]);
+      diameters.push_back(m_mesh.diameter[id]);
       m_representatives.push_back({m_centroid[id], cl.normal, cl.cone_cos, cl.cone_sin,
                                    cl.normal_moment, m_scene.albedo[id], cl.area});
     }
-    // (Counting a cluster visible where any of its triangles is, instead of its representative,
-    // made a 940,544-triangle bunny's error 2 % larger at 8 samples.)
-    m_cluster_sensor_guide = m_sensor_guide.subset(slots);  // the guides are in slot order
-    m_cluster_laser_guide = m_laser_guide.subset(slots);
+    if (!(guide_rays > 0.0)) return;
+    // The clusters' guides: rays to the representatives' centroids from their own lattice, with
+    // the same budget as the triangles' (a 16th of the targets: a 16x denser lattice). (Counting
+    // a cluster visible where any of its triangles is, instead of its representative, made a
+    // 940,544-triangle bunny's error 2 % larger at 8 samples.)
+    m_cluster_sensor_guide =
+        VisibilityGuide(m_rays, m_geometry.sensors, centroids, diameters, guide_rays);
+    if (m_geometry.mode != CaptureMode::Confocal)
+      m_cluster_laser_guide =
+          VisibilityGuide(m_rays, m_geometry.lasers, centroids, diameters, guide_rays);
   }
 
   // The allocation weights of the pair conn was set up for, per bin from its first, into
