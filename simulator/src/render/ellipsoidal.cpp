@@ -275,7 +275,7 @@ class EllipsoidalEstimator final : public Estimator {
     }
     if (!(guide_rays > 0.0)) return;
     // The clusters' guides: rays to the representatives' centroids from their own lattice, with
-    // the same budget as the triangles' (a 16th of the targets: a 16x denser lattice). (Counting
+    // the same budget as the triangles' (a 16th of the targets: ~16x the anchors). (Counting
     // a cluster visible where any of its triangles is, instead of its representative, made a
     // 940,544-triangle bunny's error 2 % larger at 8 samples.)
     m_cluster_sensor_guide =

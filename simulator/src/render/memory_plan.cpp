@@ -13,9 +13,10 @@ namespace {
 // Bytes per (pair, bin): the double film, and the float slab handed to the writer.
 constexpr std::uint64_t kFilmBytes = sizeof(double);
 constexpr std::uint64_t kFloatBytes = sizeof(float);
-// Upper bound of the visibility guide's bits (visibility_guide.h caps its rays at 5e7, one
-// byte each, per spot grid; two grids for non-confocal captures).
-constexpr std::uint64_t kGuideBytes = 2 * 50'000'000ull;
+// Upper bound of the visibility guides' bits (visibility_guide.h caps its rays at 5e7, one
+// byte each, per spot grid; two grids for non-confocal captures, and on meshes above
+// render.cluster_above the clusters' own guides beside the triangles').
+constexpr std::uint64_t kGuideBytes = 4 * 50'000'000ull;
 
 // Sizes are multiplied in double (grids up to 4096^2 x 4096^2 x 2^20 bins overflow 64 bits)
 // and saturated when converted back.
@@ -25,7 +26,8 @@ std::uint64_t saturate(double bytes) {
 
 std::string keys_hint(const RenderConfig& c) {
   std::string keys = "capture.grid, time.bins";
-  if (c.capture.mode == CapturePairing::Exhaustive) keys = "capture.grid, capture.laser_grid, time.bins";
+  if (c.capture.mode == CapturePairing::Exhaustive)
+    keys = "capture.grid, capture.laser_grid, time.bins";
   if (c.render.orders() > 1) keys += ", render.bounces";
   return keys;
 }
@@ -46,7 +48,8 @@ MemoryPlan plan_render_memory(const RenderConfig& c, bool streamed) {
   // More than one path order: the film holds each order, and (without streaming) so do the
   // per-order captures beside H.
   const double orders = double(c.render.orders());
-  double working = slab_pairs * bins * double(kFilmBytes * orders + kFloatBytes) + double(kGuideBytes);
+  double working =
+      slab_pairs * bins * double(kFilmBytes * orders + kFloatBytes) + double(kGuideBytes);
   if (!streamed) working += 2 * output;
   if (!streamed && orders > 1) working += orders * output;
   // Streamed per-order files: each order's float slab and its writer's transposition buffer.
