@@ -88,14 +88,12 @@ SectionSetup prepare_section(const Foci& foci, const Triangle& tri) {
   s.kappa = h2 * s.dn * un * vn;
 
   const Vec3* p[3] = {&tri.p0, &tri.p1, &tri.p2};
-  double y[3][2];
+  double(&y)[3][2] = s.y;
   for (int i = 0; i < 3; ++i) {
     // p - o = (p - c) - dn n: relative to the centre, so the frame stays well scaled.
     const Vec3 r = (*p[i] - foci.centre) - s.dn * s.n;
     y[i][0] = r.dot(s.a1);
     y[i][1] = r.dot(s.a2);
-    s.y[i][0] = y[i][0];
-    s.y[i][1] = y[i][1];
   }
   // Orientation in the frame is counter-clockwise by construction (a1 x a2 = n); recompute it
   // from the projected coordinates so that rounding on slivers can never flip the half-planes.

@@ -144,7 +144,6 @@ void EllipsoidalConnection::begin_window(const Vec3& f1, const Vec3& f2, double 
   m_k1 = k1;
   m_setups.clear();
   m_rates.clear();
-  m_ids.clear();
   m_slots.clear();
   m_ranges.clear();
   m_tri.clear();
@@ -164,16 +163,14 @@ std::size_t EllipsoidalConnection::query(const Vec3& f1, const Vec3& f2, double 
   } else {
     m_query.query_slots(tau0, tau1, &m_slots, &m_ranges, [](std::uint32_t) { return true; });
   }
-  m_ids.resize(m_slots.size());
-  for (std::size_t i = 0; i < m_slots.size(); ++i) m_ids[i] = m_mesh.bvh.order()[m_slots[i]];
-  m_tri.assign(m_ids.size(), TriangleState{});
+  m_tri.assign(m_slots.size(), TriangleState{});
   const double inv_dt = 1.0 / dt;
-  for (std::size_t i = 0; i < m_ids.size(); ++i) {
+  for (std::size_t i = 0; i < m_slots.size(); ++i) {
     TriangleState& ts = m_tri[i];
     ts.k_first = std::max(k0, int(std::floor((m_ranges[i].min - t0) * inv_dt)));
     ts.k_last = std::min(k1, int(std::floor((m_ranges[i].max - t0) * inv_dt)));
   }
-  return m_ids.size();
+  return m_slots.size();
 }
 
 void EllipsoidalConnection::set_importance(std::size_t i, double importance, bool fine_model,
@@ -261,7 +258,7 @@ void EllipsoidalConnection::build() {
     build_cluster_choices();
     return;
   }
-  build_bins(0, std::uint32_t(m_ids.size()), m_k0, m_k1, m_bin_cands.data(), m_bin_weight.data(),
+  build_bins(0, std::uint32_t(m_slots.size()), m_k0, m_k1, m_bin_cands.data(), m_bin_weight.data(),
              m_bin_weight_all.data());
 }
 
@@ -468,7 +465,7 @@ bool EllipsoidalConnection::sample_triangle(std::uint32_t c0, std::uint32_t c1, 
   ArcSample smp;
   if (!sample_arcs(sec, u_arc, &smp)) return false;
   out->x = smp.x;
-  out->triangle = m_ids[c.index];
+  out->triangle = triangle(c.index);
   out->tau = tau;
   out->inv_pdf = smp.weight() / (p_outer * c.p * ptau);
   return true;
@@ -479,7 +476,7 @@ double EllipsoidalConnection::pdf(int k, std::uint32_t id, const Vec3& x) {
   if (k < m_k0 || k > m_k1) return 0.0;
   for (std::uint32_t j = bin_begin(k); j < bin_end(k); ++j) {
     const Candidate& c = m_cands[j];
-    if (m_ids[c.index] != id || !(c.p > 0.0)) continue;
+    if (triangle(c.index) != id || !(c.p > 0.0)) continue;
     const double tau = m_foci.path_length(x);
     Overlap o = overlap(c.index, k);
     apply_rate_model(j, &o);

@@ -222,7 +222,7 @@ void EllipsoidalConnection::open_cluster(std::size_t c) {
   const ConnectionMesh::Cluster& cl = m_mesh.clusters[m_cluster_ids[c]];
   const double lo = std::max(0.0, m_t0 + m_k0 * m_dt) - m_query.margin();
   const double hi = m_t0 + (m_k1 + 1) * m_dt + m_query.margin();
-  const std::uint32_t first = std::uint32_t(m_ids.size());
+  const std::uint32_t first = std::uint32_t(m_slots.size());
   for (std::uint32_t slot = cl.slot_begin; slot < cl.slot_end; ++slot) {
     if (culled(slot)) continue;
     const PathLengthRange r = m_query.exact_slot_range(slot);
@@ -234,12 +234,11 @@ void EllipsoidalConnection::open_cluster(std::size_t c) {
   st.bins = std::int32_t(m_open_bins.size());
   m_open_bins.resize(m_open_bins.size() + std::size_t(nb) + 1);
   m_scratch_weight.resize(std::size_t(2 * nb));
-  build_bins(first, std::uint32_t(m_ids.size()), st.k_first, st.k_last, &m_open_bins[st.bins],
+  build_bins(first, std::uint32_t(m_slots.size()), st.k_first, st.k_last, &m_open_bins[st.bins],
              m_scratch_weight.data(), m_scratch_weight.data() + nb);
 }
 
 void EllipsoidalConnection::add_triangle(std::uint32_t slot, const PathLengthRange& range) {
-  m_ids.push_back(m_mesh.bvh.order()[slot]);
   m_slots.push_back(slot);
   m_ranges.push_back(range);
   TriangleState ts;
@@ -248,7 +247,7 @@ void EllipsoidalConnection::add_triangle(std::uint32_t slot, const PathLengthRan
   ts.k_last = std::min(m_k1, int(std::floor((range.max - m_t0) * inv_dt)));
   m_tri.push_back(ts);
   const TriangleImportance imp = m_triangle_importance(slot);
-  set_triangle_importance(m_ids.size() - 1, imp.importance, imp.fine_model, imp.visible_share);
+  set_triangle_importance(m_slots.size() - 1, imp.importance, imp.fine_model, imp.visible_share);
 }
 
 bool EllipsoidalConnection::sample_clustered(int k, double u, double u_arc, ConnectionSample* out) {

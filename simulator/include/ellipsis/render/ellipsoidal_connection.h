@@ -125,7 +125,7 @@ class EllipsoidalConnection {
   // `culling` skips the triangles that carry no path (Culling).
   std::size_t query(const Vec3& f1, const Vec3& f2, double t0, double dt, int k0, int k1,
                     Culling culling = Culling::None);
-  std::uint32_t triangle(std::size_t i) const { return m_ids[i]; }
+  std::uint32_t triangle(std::size_t i) const { return m_mesh.bvh.order()[m_slots[i]]; }
   std::uint32_t slot(std::size_t i) const { return m_slots[i]; }  // its BVH leaf slot
   const PathLengthRange& range(std::size_t i) const { return m_ranges[i]; }
   // importance >= 0 (0: the triangle cannot contribute, e.g. the opaque rule); fine_model false
@@ -176,7 +176,7 @@ class EllipsoidalConnection {
   // A triangle in one bin. Kept small (the build writes one per triangle and bin it spans,
   // ~10^4 per scan point on the bunny): what only the chosen one needs is recomputed on pick.
   struct Candidate {
-    std::uint32_t index;  // into m_ids
+    std::uint32_t index;  // into m_slots
     std::int32_t rates;   // its measured-rate nodes in m_rates, once picked (-1: none yet)
     double p;             // pick weight, then its probability in the bin
     double cdf;           // cumulative probability up to and including it
@@ -260,10 +260,9 @@ class EllipsoidalConnection {
   Foci m_foci;
   double m_t0 = 0, m_dt = 1;
   int m_k0 = 0, m_k1 = -1;
-  std::vector<std::uint32_t> m_ids;       // triangles that can reach the window
-  std::vector<std::uint32_t> m_slots;     // their BVH leaf slots, parallel to m_ids
-  std::vector<PathLengthRange> m_ranges;  // their exact ranges, parallel to m_ids
-  std::vector<TriangleState> m_tri;       // parallel to m_ids
+  std::vector<std::uint32_t> m_slots;     // BVH leaf slots of the triangles reaching the window
+  std::vector<PathLengthRange> m_ranges;  // their exact ranges, parallel to m_slots
+  std::vector<TriangleState> m_tri;       // parallel to m_slots
   std::vector<Candidate> m_cands;         // every bin's candidates, CSR by m_bin_cands
   std::vector<std::uint32_t> m_bin_cands, m_fill;
   std::vector<double> m_bin_weight, m_bin_weight_all;  // with and without the visible shares
