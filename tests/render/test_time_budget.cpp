@@ -25,8 +25,8 @@ using test::parse;
 
 std::string bunny(const std::string& grid, int bins, const std::string& render) {
   return "scene: {objects: [{shape: mesh, mesh: configs/meshes/bunny.obj, position: [0, 0, 0.7],"
-         " rotation: [0, 180, 0], scale: 0.052}]}\ncapture: {grid: " + grid +
-         ", extent: [1.0, 1.0]}\ntime: {bins: " + std::to_string(bins) +
+         " rotation: [0, 180, 0], scale: 0.052}]}\ncapture: {grid: " +
+         grid + ", extent: [1.0, 1.0]}\ntime: {bins: " + std::to_string(bins) +
          ", bin_width: " + std::to_string(1.8 / bins) +
          ", start: 0.9}\nground_truth: {enabled: false}\nrender: " + render + "\n";
 }
@@ -158,8 +158,7 @@ TEST(PassSchedule, FittedPassesFillTheBudget) {
   limits.budget_seconds = 0.6;
   const auto t0 = Clock::now();
   const PassRecord r = run_passes(
-      blocks, limits,
-      [&](long long s) { return double(blocks) * (setup + double(s) * per); },
+      blocks, limits, [&](long long s) { return double(blocks) * (setup + double(s) * per); },
       [&](std::uint64_t, std::size_t b, long long s) {
         spin(setup + double(s) * per);
         got[b] += s;
@@ -173,6 +172,19 @@ TEST(PassSchedule, FittedPassesFillTheBudget) {
   EXPECT_GE(r.min_samples(), 250);  // 30 % below, for a loaded machine's late wake-ups
   const std::vector<long long> want = r.block_samples();
   for (std::size_t b = 0; b < blocks; ++b) EXPECT_EQ(got[b], want[b]) << b;
+
+  // A pilot whose timings caught a stall (here: it reports 50x the true setup, so that nothing
+  // but the one-sample floor seems to fit): the segments' own timings correct the setup, and the
+  // pass still fills the budget.
+  {
+    const PassRecord stalled = run_passes(
+        blocks, limits,
+        [&](long long s) { return double(blocks) * (50.0 * setup + double(s) * per); },
+        [&](std::uint64_t, std::size_t, long long s) { spin(setup + double(s) * per); });
+    ASSERT_EQ(stalled.samples.size(), kSegments);
+    EXPECT_EQ(stalled.samples.front(), 1);   // planned from the stalled pilot
+    EXPECT_GE(stalled.samples.back(), 250);  // from the segments' own timings
+  }
 
   // With a cost measured before (the next laser spot of an exhaustive capture) the pilot does
   // not run, and the plan is about the same.
@@ -209,9 +221,9 @@ TEST(TimeBudget, HoldsWhenOnePassIsLongerThanTheBudget) {
   GTEST_SKIP() << "wall time is not the program's under AddressSanitizer";
 #endif
   const double budget = 1.0;
-  const RenderConfig c = parse(
-      bunny("[16, 16]", 128, "{method: ellipsoidal, samples: 1048576, time_budget: 1.0}"),
-      ELLIPSIS_SOURCE_DIR);
+  const RenderConfig c =
+      parse(bunny("[16, 16]", 128, "{method: ellipsoidal, samples: 1048576, time_budget: 1.0}"),
+            ELLIPSIS_SOURCE_DIR);
   const RenderResult r = render(c, {2, false});
   EXPECT_LE(r.stats.seconds_render, 1.1 * budget + 0.05);
   EXPECT_GE(r.stats.seconds_render, 0.5 * budget);  // the budget is used
@@ -220,7 +232,7 @@ TEST(TimeBudget, HoldsWhenOnePassIsLongerThanTheBudget) {
   // CPU of the passes: positive, and at most what 2 threads can burn in that wall time.
   EXPECT_GT(r.stats.cpu_seconds_render, 0.0);
   EXPECT_LE(r.stats.cpu_seconds_render, 2.0 * r.stats.seconds_render + 0.05);
-  EXPECT_GE(r.stats.samples_per_point, 1);  // every pair sampled
+  EXPECT_GE(r.stats.samples_per_point, 1);        // every pair sampled
   EXPECT_LT(r.stats.samples_per_point, 1048576);  // no pass of render.samples was reached
   double total = 0;
   for (float v : r.capture.H) {

@@ -70,8 +70,8 @@ PassRecord replay(const PassLayout& layout, const PassRecord& want, const Unit& 
     const std::size_t n =
         std::size_t(std::min<std::uint64_t>(layout.count(g), want.units - done.units));
     done.samples.push_back(want.samples[i]);
-    done.units += run_positions(layout, layout.start(g), layout.start(g) + n, pass,
-                                want.samples[i], nullptr, unit) -
+    done.units += run_positions(layout, layout.start(g), layout.start(g) + n, pass, want.samples[i],
+                                nullptr, unit) -
                   layout.start(g);
   }
   if (done.units < blocks) run_floor(layout, std::size_t(done.units), unit);
@@ -220,7 +220,8 @@ PassRecord run_passes(std::size_t blocks, const PassLimits& limits,
     if (s < 1) break;
     rec.samples.push_back(s);
     const auto ts = Clock::now();
-    const std::size_t done = run_positions(layout, begin, begin + n, pass, s, &deadline, unit) - begin;
+    const std::size_t done =
+        run_positions(layout, begin, begin + n, pass, s, &deadline, unit) - begin;
     rec.units += done;
     if (done < n) {
       if (pass == 0) run_floor(layout, begin + done, unit);
@@ -230,6 +231,9 @@ PassRecord run_passes(std::size_t blocks, const PassLimits& limits,
     measured += seconds_since(ts);
     units_done += double(n);
     unit_samples += double(n) * double(s);
+    // A unit's setup is at most what the units done took each: a pilot timing that caught a
+    // stall (its setup estimate then far too large) must not plan one sample for the rest.
+    cost.setup = std::min(cost.setup, measured / units_done);
     cost.per_sample = std::max((measured - cost.setup * units_done) / unit_samples,
                                kMinPerSampleShare * measured / unit_samples);
   }

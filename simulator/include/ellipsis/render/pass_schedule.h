@@ -17,12 +17,13 @@
 // subset of the blocks at 1 and at more samples, which gives a block's cost as
 // setup + s x per_sample; each segment then gets the samples predicted to let the rest of the
 // pass end within kFill of the time left, rounded to the nearest whole sample, with the
-// per-sample cost that the segments done measured. So the first segment is planned by the pilot
-// and the later ones correct it. Time left after pass 0 goes to a further pass fitted the same
-// way, while at least one sample fits.
-// Claiming stops at B; blocks that pass 0 did not reach then get one sample each (the floor of
-// any budget: every pair is estimated), so a render ends within one unit of B plus, when the
-// plan was far off, that floor for the blocks left. render.samples does not limit a budget.
+// per-sample cost that the segments done measured (and the setup no larger than their time per
+// unit: a pilot timing that caught a stall is not believed). So the first segment is planned
+// by the pilot and the later ones correct it. Time left after pass 0 goes to a further pass fitted
+// the same way, while at least one sample fits. Claiming stops at B; blocks that pass 0 did not
+// reach then get one sample each (the floor of any budget: every pair is estimated), so a render
+// ends within one unit of B plus, when the plan was far off, that floor for the blocks left.
+// render.samples does not limit a budget.
 //
 // Each block is normalised by its own sample total, so every pair's estimate is the
 // sample-weighted mean of independent, unbiased pass estimates: unbiased.
@@ -112,9 +113,9 @@ struct PassLimits {
 // Runs the passes on the threads as described above and returns what it did. `probe(s)` runs the
 // pilot at s samples and returns its seconds scaled to a whole pass (called only with a budget);
 // `unit(pass, block, s)` renders one unit.
-PassRecord run_passes(std::size_t blocks, const PassLimits& limits,
-                      const std::function<double(long long samples)>& probe,
-                      const std::function<void(std::uint64_t pass, std::size_t block,
-                                               long long samples)>& unit);
+PassRecord run_passes(
+    std::size_t blocks, const PassLimits& limits,
+    const std::function<double(long long samples)>& probe,
+    const std::function<void(std::uint64_t pass, std::size_t block, long long samples)>& unit);
 
 }  // namespace ellipsis
