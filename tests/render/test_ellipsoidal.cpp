@@ -247,6 +247,10 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   // large triangles: 4 %; the exact-area weights of revision 14-15 brought it back). Deviation,
   // whose samples go as the estimated deviation to the power 0.85, gives an 11 % lighter tail
   // here for 1 % of rel L2 (on the full-size bunny 2 % at 8 samples, none at 16, for 20 %).
+  // Revision 18 (the tent's fall with tau and its lowered peak): plain 1.94 % / 0.210, guide
+  // 1.91 % / 0.205, proportional 1.03 % / 0.475, guide + proportional 0.94 % / 0.458, guide +
+  // deviation 0.94 % / 0.293: with the better weights the guide's gain at an allocation is in
+  // rel L2 (9 %) more than in the tail (4 %).
   // docs/rendering.md "Sample allocation" has the full-size numbers.
   auto config = [](const std::string& keys) {
     return parse(low_res_bunny(16, "method: ellipsoidal, samples: 8" + keys, 320),
@@ -264,8 +268,8 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
       both_prop.p999, both.rel_l2, both.p999);
   EXPECT_LT(guide.rel_l2, 1.05 * plain.rel_l2);
   EXPECT_LT(prop.rel_l2, 0.6 * plain.rel_l2);
-  EXPECT_LT(both_prop.rel_l2, prop.rel_l2);
-  EXPECT_LT(both_prop.p999, 0.9 * prop.p999);
+  EXPECT_LT(both_prop.rel_l2, 0.95 * prop.rel_l2);
+  EXPECT_LT(both_prop.p999, prop.p999);
   EXPECT_LT(both.rel_l2, 0.6 * plain.rel_l2);
   // The deviation allocation: a lighter tail for a few percent of rel L2.
   EXPECT_LT(both.p999, 0.92 * both_prop.p999);

@@ -13,9 +13,12 @@ namespace ellipsis {
 
 namespace {
 
-// Floor of a candidate's area share by its tau-overlap share: keeps p_j > 0 where the tent
-// model says a triangle has no area in a bin it does reach.
-constexpr double kOverlapFloor = 0.05;
+// Floor of a candidate's area share by its tau-overlap share: keeps p_j > 0 where the area
+// model says a triangle has no area in a bin it does reach. For the exact-area weights (large
+// triangles) 0.05; 0.01 there made the occlusion scene's seed-pair error 4.0 % -> 5.2 % at 4
+// samples. The tent (with its shifted peak, kTentPeakShift) needs less: on the bunny at 8 samples
+// 0.98 / 0.88 / 0.85 / 0.85 % at 0.05 / 0.02 / 0.01 / 0 (3 seeds against the reference).
+constexpr double kOverlapFloor = 0.05, kTentOverlapFloor = 0.01;
 
 // The tent's blind spot: below its lowest vertex value g0 (where the exact range starts when
 // the closest point is inside the triangle or on an edge) the tent has no mass, but the area
@@ -32,8 +35,19 @@ constexpr double kTentSmall = 0.1;
 // ... and its minimum is (near) a vertex: the range starts within this share of the tent's
 // width below the smallest vertex value.
 constexpr double kTentMinGap = 0.1;
+// The path length lies below the tent's plane inside the triangle (it is convex), by a quadratic
+// that vanishes at the vertices: its extremes, at vertices, are the tent's g0 and g2, and its
+// mean is the tent's lowered by a third of the edges' midpoint deficits (the midpoint rule is
+// exact for quadratics). The tent keeps g0 and g2 and moves its peak g1 down by this share of
+// the deficits' sum (1 would make its mean exact): on the bunny (8 samples, 3 seeds against the
+// reference) rel L2 1.12 % unshifted, 1.02 / 1.00 / 0.98 / 0.98 / 0.99 / 1.04 / 1.47 % at 0.3 /
+// 0.4 / 0.5 / 0.6 / 0.7 / 1 / 2; at 1 sample 5.47 % -> 4.45 % (0.5). (The L2-best plane through
+// the quadratic, every vertex moved: 1.05 % at half, 1.10 % whole. Exact area shares from
+// area_below instead of the tent's: 1.02 % in 2.3x the time.)
+constexpr double kTentPeakShift = 0.5;
 // Uniform share of the tau density: 4 x the relative deficit of the tent (tuned on the bunny;
-// any value in (0, 1] keeps the estimate unbiased), between 2 % and 1.
+// any value in (0, 1] keeps the estimate unbiased), between 2 % and 1. With the shifted peak
+// above, 8 gave 0.97 % for 0.98 % in 13 % more time (more triangles take the measured rates).
 constexpr double kBetaGain = 4.0, kBetaMin = 0.02;
 // Above this uniform share, or without a tent (the minimum inside the triangle or on an edge,
 // well below its lowest vertex), the tent fits so badly that tau comes from the measured-rate
@@ -236,14 +250,18 @@ void EllipsoidalConnection::model_tau(std::size_t i) {
                 tent.g0 - m_ranges[i].min <= kTentMinGap * tent.width() &&
                 small_against_foci(i, r1, r2);
   if (!ts.use_tent) return;
-  // The uniform share grows with the tent's largest edge-midpoint deficit relative to its width.
+  // The edges' midpoint deficits: the uniform share grows with the largest relative to the
+  // tent's width, and the tent's middle vertex is lowered by kTentPeakShift x their sum.
   const auto& l2 = m_mesh.slot_edge_length2[slot];
-  double worst = 0.0;
+  double worst = 0.0, sum = 0.0;
   for (int e = 0; e < 3; ++e) {
     const int a = e, b = (e + 1) % 3;
     const double d1 = distance_deficit(l2[e], r1[a], r1[b]);
-    worst = std::max(worst, d1 + (f1 == f2 ? d1 : distance_deficit(l2[e], r2[a], r2[b])));
+    const double deficit = d1 + (f1 == f2 ? d1 : distance_deficit(l2[e], r2[a], r2[b]));
+    worst = std::max(worst, deficit);
+    sum += deficit;
   }
+  ts.tent = Tent(tent.g0, std::max(tent.g0, tent.g1 - kTentPeakShift * sum), tent.g2);
   ts.beta = std::clamp(kBetaGain * worst / tent.width(), kBetaMin, 1.0);
 }
 
@@ -278,7 +296,8 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
   }
   close_spans(offsets, nb, base);
   // Candidates of every bin in query order (spatially coherent), with their pick weights: the
-  // importance times the triangle's area share in the bin.
+  // importance times the triangle's area share in the bin and, for a tent, the integrand's fall
+  // from the tent's mean tau to the bin's (small_patch_falloff).
   m_cands.resize(offsets[nb]);
   m_fill.assign(offsets, offsets + nb);
   for (std::uint32_t i = first; i < end; ++i) {
@@ -298,7 +317,9 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
     const SectionSetup* st = exact ? &setup_of(i) : nullptr;
     const double inv_area = exact ? 1.0 / std::max(st->area, 1e-300) : 0.0;
     double area_lo = -1.0;  // area_below at the current bin's lower end, carried likewise
-    double tau_c = 0.0;
+    // The tent's mean (the path length's over the triangle, to first order) for the fall with
+    // tau (small_patch_falloff); the centroid's for the exact-area weights.
+    double tau_c = ts.use_tent ? (ts.tent.g0 + ts.tent.g1 + ts.tent.g2) / 3.0 : 0.0;
     if (exact) {
       const Triangle& tri = m_mesh.bvh.slot_triangle(m_slots[i]);
       tau_c = m_foci.path_length((tri.p0 + tri.p1 + tri.p2) / 3.0);
@@ -312,7 +333,9 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
         const double t_lo = cdf_lo >= 0.0 ? cdf_lo : ts.tent.cdf(lo);
         const double t_hi = ts.tent.cdf(hi);
         cdf_lo = t_hi;
-        share = (t_hi - t_lo) + kOverlapFloor * share + gap_share(lo, hi, ts.tent.g0, inv_span);
+        share =
+            ((t_hi - t_lo) + kTentOverlapFloor * share + gap_share(lo, hi, ts.tent.g0, inv_span)) *
+            small_patch_falloff(tau_c, 0.5 * (lo + hi));
       } else if (exact) {
         const double a_lo = area_lo >= 0.0 ? area_lo : area_below(*st, lo - 2.0 * st->h);
         const double a_hi = area_below(*st, hi - 2.0 * st->h);
@@ -405,7 +428,7 @@ EllipsoidalConnection::Overlap EllipsoidalConnection::overlap(std::size_t i, int
     o.tent_mass = ts.tent.cdf(hi) - o.tent_lo;
     const double inv_span = 1.0 / std::max(r.max - r.min, 1e-300);
     const double gap = gap_share(o.lo, hi, ts.tent.g0, inv_span);
-    const double weight = o.tent_mass + kOverlapFloor * o.len * inv_span + gap;
+    const double weight = o.tent_mass + kTentOverlapFloor * o.len * inv_span + gap;
     o.beta = o.tent_mass > 0.0 ? std::max(ts.beta, weight > 0.0 ? gap / weight : 0.0) : 1.0;
   }
   return o;

@@ -206,7 +206,8 @@ void EllipsoidalConnection::build_cluster_choices() {
       const double c_lo = cdf_lo >= 0.0 ? cdf_lo : bump.cdf(lo), c_hi = bump.cdf(hi);
       cdf_lo = c_hi;
       const double share =
-          kClusterUniformShare * len * inv_span + (1.0 - kClusterUniformShare) * (c_hi - c_lo);
+          (kClusterUniformShare * len * inv_span + (1.0 - kClusterUniformShare) * (c_hi - c_lo)) *
+          small_patch_falloff(m_cluster_tau[i][0], 0.5 * (lo + hi));
       const double w = len > 0.0 ? m_cluster_importance[i] * share : 0.0;
       m_cands[m_fill[std::size_t(k - m_k0)]++] = {std::uint32_t(i), -1, w, 0.0};
       m_bin_weight[std::size_t(k - m_k0)] += w;
