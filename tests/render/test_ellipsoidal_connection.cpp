@@ -242,3 +242,89 @@ TEST(ConnectionCulling, QueryKeepsExactlyTheFacesTheRuleKeeps) {
 
 }  // namespace
 }  // namespace ellipsis
+
+namespace ellipsis {
+namespace {
+
+// A small triangle's pick weights across its bins (render/ellipsoidal_connection.h: the tent with
+// its peak lowered for the path length's convexity, times small_patch_falloff) against the bins'
+// true shares of a confocal three-bounce integrand, f = (z / r)^2 (n.x / r)^2 / r^4 for a focus at
+// the origin on a wall facing +z (the wall's and the triangle's cosines over the two segments),
+// integrated over the triangle by a fine midpoint grid; and the bins' exact area shares (what a
+// perfect area model without the fall would give) against the same truth. 24 random triangles,
+// 2-4 cm across, 0.5-1 m away, tilted at random, facing the focus at cosines 0.2-0.8 (so that the
+// path length's minimum is at a vertex, where the tent fits), bins of 5 mm.
+TEST(ConnectionTent, PickWeightsFollowTheIntegrandAcrossBins) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double dt = 0.005;
+  double err_model = 0, err_area = 0;
+  int tents = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const Vec3 dir = Vec3(0.6 * (u(rng) - 0.5), 0.6 * (u(rng) - 0.5), 1.0).normalized();
+    const Vec3 c = (0.5 + 0.5 * u(rng)) * dir;
+    Vec3 n;
+    do {
+      n = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized();
+      if (n.dot(c) > 0) n = -n;
+    } while (-n.dot(c.normalized()) < 0.2 || -n.dot(c.normalized()) > 0.8);
+    const Vec3 a = n.unitOrthogonal(), b = n.cross(a);
+    const double size = 0.02 + 0.02 * u(rng);
+    std::vector<Vec3> v;
+    for (int k = 0; k < 3; ++k) {
+      const double phi = 2.0944 * k + 0.5 * u(rng);
+      v.push_back(c + 0.5 * size * (std::cos(phi) * a + std::sin(phi) * b));
+    }
+    const PathLengthBvh bvh = PathLengthBvh::from_mesh(v, {{0, 1, 2}});
+    const ConnectionMesh mesh(bvh);
+    EllipsoidalConnection conn(mesh);
+    const Triangle& t = bvh.triangle(0);
+    const PathLengthRange r = path_length_range(Vec3::Zero(), Vec3::Zero(), t);
+    const int k0 = int(std::floor(r.min / dt)), k1 = int(std::floor(r.max / dt));
+    ASSERT_EQ(conn.query(Vec3::Zero(), Vec3::Zero(), 0.0, dt, k0, k1), 1u);
+    conn.set_importance(0, 1.0);
+    conn.build();
+    const int nb = k1 - k0 + 1;
+    std::vector<double> truth(nb, 0.0), area(nb, 0.0);
+    constexpr int kGrid = 600;
+    const double h = 1.0 / kGrid;
+    for (int i = 0; i < kGrid; ++i)
+      for (int j = 0; i + j < kGrid; ++j) {
+        const bool edge = i + j + 1 == kGrid;
+        const double w = edge ? 0.5 : 1.0, o = edge ? 1.0 / 3.0 : 0.5;
+        const Vec3 x = t.at((i + o) * h, (j + o) * h);
+        const double rr = x.norm(), cz = x.z() / rr, cn = t.normal().dot(x) / rr;
+        const int k = std::clamp(int(std::floor(2.0 * rr / dt)) - k0, 0, nb - 1);
+        truth[k] += w * cz * cz * cn * cn / (rr * rr * rr * rr);
+        area[k] += w;
+      }
+    double st = 0, sa = 0, sm = 0;
+    for (int k = 0; k < nb; ++k) {
+      st += truth[k];
+      sa += area[k];
+      sm += conn.bin_weight(k0 + k);
+    }
+    double dm = 0, da = 0, tt = 0;
+    for (int k = 0; k < nb; ++k) {
+      const double tk = truth[k] / st;
+      dm += std::pow(conn.bin_weight(k0 + k) / sm - tk, 2);
+      da += std::pow(area[k] / sa - tk, 2);
+      tt += tk * tk;
+    }
+    err_model += std::sqrt(dm / tt);
+    err_area += std::sqrt(da / tt);
+    ++tents;
+  }
+  err_model /= tents;
+  err_area /= tents;
+  std::printf("bins' shares against the integrand's: model %.4f, exact area %.4f (%d triangles)\n",
+              err_model, err_area, tents);
+  // Measured (mean relative L2 of the shares): the model 1.15 %, the exact area 3.04 %; the tent
+  // without the fall 3.43 %, without the lowered peak 1.23 %, with neither and the overlap floor
+  // at 5 % (sampler revision 17) 4.21 %.
+  EXPECT_LT(err_model, 0.5 * err_area);
+  EXPECT_LT(err_model, 0.02);
+}
+
+}  // namespace
+}  // namespace ellipsis
