@@ -247,10 +247,10 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   // large triangles: 4 %; the exact-area weights of revision 14-15 brought it back). Deviation,
   // whose samples go as the estimated deviation to the power 0.85, gives an 11 % lighter tail
   // here for 1 % of rel L2 (on the full-size bunny 2 % at 8 samples, none at 16, for 20 %).
-  // Revision 18 (the tent's fall with tau and its lowered peak): plain 1.94 % / 0.210, guide
-  // 1.91 % / 0.205, proportional 1.03 % / 0.475, guide + proportional 0.94 % / 0.458, guide +
-  // deviation 0.94 % / 0.293: with the better weights the guide's gain at an allocation is in
-  // rel L2 (9 %) more than in the tail (4 %).
+  // Revision 19 (the tent's fall with tau, its lowered peak and smaller uniform share): plain
+  // 1.83 % / 0.208, guide 1.81 % / 0.204, proportional 1.00 % / 0.475, guide + proportional
+  // 0.89 % / 0.458, guide + deviation 0.90 % / 0.293: with the better weights the guide's gain
+  // at an allocation is in rel L2 (11 %) more than in the tail (4 %).
   // docs/rendering.md "Sample allocation" has the full-size numbers.
   auto config = [](const std::string& keys) {
     return parse(low_res_bunny(16, "method: ellipsoidal, samples: 8" + keys, 320),

@@ -45,17 +45,21 @@ constexpr double kTentMinGap = 0.1;
 // the quadratic, every vertex moved: 1.05 % at half, 1.10 % whole. Exact area shares from
 // area_below instead of the tent's: 1.02 % in 2.3x the time.)
 constexpr double kTentPeakShift = 0.5;
-// Uniform share of the tau density: 4 x the relative deficit of the tent (tuned on the bunny;
-// any value in (0, 1] keeps the estimate unbiased), between 2 % and 1. With the shifted peak
-// above, 8 gave 0.97 % for 0.98 % in 13 % more time (more triangles take the measured rates).
-constexpr double kBetaGain = 4.0, kBetaMin = 0.02;
+// Uniform share of the tau density: 2 x the relative deficit of the tent (tuned on the bunny;
+// any value in (0, 1] keeps the estimate unbiased), between 2 % and 1. It was 4 before the
+// tent's peak was lowered (kTentPeakShift); with the lowered peak, on the bunny at 8 samples
+// (3 seeds against the reference, kRateBeta moved with it so that the same triangles take the
+// measured rates): gain 4 0.85 % in 1.85 s, 2 0.81 % in 1.83 s, 1 and 1.5 0.81 %.
+constexpr double kBetaGain = 2.0, kBetaMin = 0.02;
 // Above this uniform share, or without a tent (the minimum inside the triangle or on an edge,
 // well below its lowest vertex), the tent fits so badly that tau comes from the measured-rate
 // model (ellipsoidal_connection_rates.cpp): on the bunny these are the triangles facing the
 // wall, whose area crowds near the start of their range, and their samples at 2-5x their bin's
-// value made most of a 1-sample render's error. At equal time 0.07-0.15 are about as good;
-// 0.04 and 0 (every triangle) spend more on the model's nodes than they save (docs/bench.md).
-constexpr double kRateBeta = 0.1;
+// value made most of a 1-sample render's error. At equal time 0.07-0.15 were about as good
+// with kBetaGain 4, 0.04 and 0 (every triangle) spend more on the model's nodes than they save
+// (docs/bench.md); 0.05 with kBetaGain 2 is the same threshold on the tent's relative deficit
+// (2.5 %). (With gain 2: 0.07 0.84 % in 1.78 s, 0.06 0.83 % in 1.80 s, 0.04 0.80 % in 1.89 s.)
+constexpr double kRateBeta = 0.05;
 
 double distance_to(const Vec3& f, const Triangle& t) {
   return (closest_point_on_triangle(f, t) - f).norm();
