@@ -11,8 +11,10 @@
 //   1. query: one culling-BVH query for the window; each triangle whose exact path-length range
 //      meets a bin becomes a candidate of that bin;
 //   2. build: pick weights w_j = importance x (the triangle's area share in the bin by a "tent"
-//      model of its path-length distribution, floored by the tau-overlap length), so p_j > 0
-//      wherever the triangle has area in the bin and importance > 0;
+//      model of its path-length distribution, its peak lowered for the path length's convexity,
+//      floored by the tau-overlap length) x the integrand's fall from the tent's mean tau to the
+//      bin's (small_patch_falloff), so p_j > 0 wherever the triangle has area in the bin and
+//      importance > 0;
 //   3. sample: one number picks (j, tau) jointly: j by inverse CDF, then tau in the part of
 //      the bin inside j's range from the tent density mixed with a uniform one (the uniform
 //      share grows with how far the tent is from exact), or, where the tent fits badly, from
