@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "ellipsis/render/ellipsoidal_connection.h"
@@ -272,7 +273,7 @@ TEST(ConnectionTent, PickWeightsFollowTheIntegrandAcrossBins) {
     const double size = 0.02 + 0.02 * u(rng);
     std::vector<Vec3> v;
     for (int k = 0; k < 3; ++k) {
-      const double phi = 2.0944 * k + 0.5 * u(rng);
+      const double phi = 2.0 * std::numbers::pi / 3.0 * k + 0.5 * u(rng);  // about equilateral
       v.push_back(c + 0.5 * size * (std::cos(phi) * a + std::sin(phi) * b));
     }
     const PathLengthBvh bvh = PathLengthBvh::from_mesh(v, {{0, 1, 2}});

@@ -210,11 +210,13 @@ class EllipsoidalConnection {
   // The same fall on a patch small against its distance to the foci (a tent triangle, a
   // cluster's bump), where more of the integrand is known: on the patch's plane the cosines at x
   // are exactly d1 / r1 and d2 / r2 (the foci's distances to the plane over theirs to x), and the
-  // wall cosines are z / r with z (x's depth) nearly the same over the patch, so the integrand
-  // goes as 1 / (r1 r2)^4, (tau_ref / tau)^8. The pick weights times it track a triangle's share
-  // across its bins: on the bunny at 8 samples rel L2 1.25 % -> 1.12 % (exponent 4: 1.17 %, 6:
-  // 1.15 %, 10 and 12: 1.11 %), at 1 sample 6.25 % -> 5.47 %. (Large triangles keep falloff: a
-  // quad at 80 degrees, whose depth varies along it, was 1.3x worse with the eighth power.)
+  // cosines at the foci's own surfaces (the wall for wall spots, a prefix's or suffix's last
+  // vertex otherwise) are x's distances to those surfaces' planes over r1 and r2, nearly the
+  // same over the patch, so the integrand goes as 1 / (r1 r2)^4, (tau_ref / tau)^8. The pick
+  // weights times it track a triangle's share across its bins: on the bunny at 8 samples rel L2
+  // 1.25 % -> 1.12 % (exponent 4: 1.17 %, 6: 1.15 %, 10 and 12: 1.11 %), at 1 sample 6.25 % ->
+  // 5.47 %. (Large triangles keep falloff: a quad at 80 degrees, whose depth varies along it,
+  // was 1.3x worse with the eighth power.)
   static double small_patch_falloff(double tau_ref, double tau) {
     const double q2 = (tau_ref / tau) * (tau_ref / tau), q4 = q2 * q2;
     return q4 * q4;
