@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -184,6 +185,22 @@ TEST(PassSchedule, FittedPassesFillTheBudget) {
     ASSERT_EQ(stalled.samples.size(), kSegments);
     EXPECT_EQ(stalled.samples.front(), 1);   // planned from the stalled pilot
     EXPECT_GE(stalled.samples.back(), 250);  // from the segments' own timings
+  }
+
+  // A pilot one of whose runs at each count above one caught a stall (4x its time): its timing
+  // is the smaller of its runs, so the first segment is planned as from true timings, 336
+  // samples (from the stalled runs alone: per sample 13x too large, setup 0.4x, 27 samples).
+  {
+    std::map<long long, int> runs;
+    const PassRecord first_stalled = run_passes(
+        blocks, limits,
+        [&](long long s) {
+          const double t = double(blocks) * (setup + double(s) * per);
+          return s > 1 && runs[s]++ == 0 ? 4.0 * t : t;
+        },
+        [&](std::uint64_t, std::size_t, long long s) { spin(setup + double(s) * per); });
+    ASSERT_FALSE(first_stalled.samples.empty());
+    EXPECT_GE(first_stalled.samples.front(), 250);
   }
 
   // With a cost measured before (the next laser spot of an exhaustive capture) the pilot does

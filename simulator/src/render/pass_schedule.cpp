@@ -163,24 +163,33 @@ UnitCost pilot_cost(double t1, double ts, long long s, std::size_t blocks) {
 
 namespace {
 
-// The pilot (pass_schedule.h): once to touch the threads' buffers, then at 1 sample and at
-// kPilotSamples, 8 x more while the pass it plans would still have 8 x the pilot's samples and
-// the next timing (at most 8 x the last) stays within kPilotShare of the budget: the cost per
-// sample falls with the samples (they reuse what a pair set up), so the pilot times near the
-// plan's own count where that is cheap.
+// The pilot (pass_schedule.h): at 1 sample twice (the first run also touches the threads'
+// buffers), then at kPilotSamples twice, 8 x more while the pass it plans would still have 8 x
+// the pilot's samples and the next two timings (at most 8 x the last each) stay within
+// kPilotShare of the budget: the cost per sample falls with the samples (they reuse what a pair
+// set up), so the pilot times near the plan's own count where that is cheap. Each count's timing
+// is the smaller of its two runs (kPilotRuns): the pilot's runs take milliseconds, and a stall
+// only lengthens one. A stalled run at s samples alone made the per-sample cost several times
+// too large and the setup 0, which the segments cannot correct while they all run one sample
+// (their timings at one count do not separate the two): one bunny render in 15 at a 1 s budget
+// planned 1, 1, 1, 1, 1, 2, ... samples where the others planned 2 or 3 throughout.
 UnitCost run_pilot(const std::function<double(long long)>& probe, std::size_t blocks,
                    double budget) {
   const auto t0 = Clock::now();
-  probe(1);
-  const double t1 = probe(1);
+  const auto timing = [&probe](long long s) {
+    double best = probe(s);
+    for (int run = 1; run < kPilotRuns; ++run) best = std::min(best, probe(s));
+    return best;
+  };
+  const double t1 = timing(1);
   long long s = kPilotSamples;
   for (;;) {
     const auto ts_start = Clock::now();
-    const UnitCost cost = pilot_cost(t1, probe(s), s, blocks);
-    const double last = seconds_since(ts_start);
+    const UnitCost cost = pilot_cost(t1, timing(s), s, blocks);
+    const double last = seconds_since(ts_start) / double(kPilotRuns);
     const long long plan = fit_units(cost, blocks, budget - seconds_since(t0));
     if (plan < 8 * s || s >= kSampleCeiling / 8 ||
-        seconds_since(t0) + 8.0 * last > kPilotShare * budget)
+        seconds_since(t0) + double(kPilotRuns) * 8.0 * last > kPilotShare * budget)
       return cost;
     s *= 8;
   }

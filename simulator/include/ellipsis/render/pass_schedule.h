@@ -14,9 +14,9 @@
 // Without a budget: one pass of render.samples in every segment. With a budget B the segments
 // are fitted to it, because every pass repeats each pair's setup (on the bunny a 1-sample pass
 // costs about five more samples), so B is best spent in one pass: a pilot first times a spread
-// subset of the blocks at 1 and at more samples, which gives a block's cost as
-// setup + s x per_sample; each segment then gets the samples predicted to let the rest of the
-// pass end within kFill of the time left, rounded to the nearest whole sample, with the
+// subset of the blocks at 1 and at more samples (the smaller of two runs at each), which gives
+// a block's cost as setup + s x per_sample; each segment then gets the samples predicted to let the
+// rest of the pass end within kFill of the time left, rounded to the nearest whole sample, with the
 // per-sample cost that the segments done measured (and the setup no larger than their time per
 // unit: a pilot timing that caught a stall is not believed). So the first segment is planned
 // by the pilot and the later ones correct it. Time left after pass 0 goes to a further pass fitted
@@ -85,6 +85,8 @@ struct UnitCost {
 // share of the time left a fitted pass is planned to fill (the rest absorbs the prediction's
 // error).
 inline constexpr long long kPilotSamples = 8;
+// Runs of the pilot at each sample count; its timing is their smallest (run_pilot).
+inline constexpr int kPilotRuns = 2;
 inline constexpr double kPilotShare = 0.05;
 inline constexpr double kFill = 0.95;
 
