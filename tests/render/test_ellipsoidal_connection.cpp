@@ -327,5 +327,51 @@ TEST(ConnectionTent, PickWeightsFollowTheIntegrandAcrossBins) {
   EXPECT_LT(err_model, 0.02);
 }
 
+// The measured-rate model where a triangle's minimum lies on an edge just short of a vertex (the
+// case of a bunny render's worst bin at one sample): a triangle 2 cm across facing a confocal
+// focus 0.573 m away, the foot of the focus' perpendicular 1 mm outside its first edge and 1.5 mm
+// along it from the first vertex, so the path length's minimum is on that edge 3.9 um below the
+// vertex's in a range of 742 um. The section's chord reaches the vertex within those microns and
+// the rate is then nearly flat, so a square-root first piece over an even eighth of the range
+// (93 um) puts far too little density near the start. One bin holds the whole range; the area
+// estimates inv_pdf of the bin's samples are unbiased either way (the chi-square cases above),
+// and here they must stay close to the area: the relative spread and the largest weight over
+// 200,000 samples.
+TEST(ConnectionRates, EdgeMinimumNearAVertexKeepsTheWeightsNearTheArea) {
+  const double z = 0.573;
+  const std::vector<Vec3> v{Vec3(-0.0015, 0.001, z), Vec3(0.0185, 0.001, z), Vec3(0.005, 0.02, z)};
+  const PathLengthBvh bvh = PathLengthBvh::from_mesh(v, {{0, 1, 2}});
+  const ConnectionMesh mesh(bvh);
+  EllipsoidalConnection conn(mesh);
+  const Vec3 f(0, 0, 0);
+  const double tau0 = 2.0 * z, dt = 0.002;  // the range is [2z + 1.7e-6, 2z + 7.4e-4]
+  ASSERT_EQ(conn.query(f, f, tau0, dt, 0, 0), 1u);
+  conn.set_importance(0, 1.0, true);
+  conn.build();
+  const double area = bvh.triangle(0).area();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  constexpr int kN = 200000;
+  double sum = 0, sum2 = 0, largest = 0;
+  for (int i = 0; i < kN; ++i) {
+    ConnectionSample smp;
+    ASSERT_TRUE(conn.sample(0, u(rng), u(rng), &smp));
+    const double w = smp.inv_pdf / area;
+    sum += w;
+    sum2 += w * w;
+    largest = std::max(largest, w);
+  }
+  const double mean = sum / kN, spread = std::sqrt(sum2 / kN - mean * mean);
+  std::printf("area estimate %.5f of the area, relative spread %.3f, largest weight %.2f\n", mean,
+              spread, largest);
+  // Measured: mean 1.0001, spread 0.122, largest 1.42 with the first piece ending at the vertex;
+  // spread 0.342, largest 5.76 with the even first piece (sampler revision 19). (The far
+  // triangle's cases above, a minimum 1e-4 below the vertex in a 4 cm range: their area
+  // estimates' standard error 4.1e-8 -> 7.6e-10.)
+  EXPECT_NEAR(mean, 1.0, 5.0 * spread / std::sqrt(double(kN)));
+  EXPECT_LT(spread, 0.2);
+  EXPECT_LT(largest, 3.0);
+}
+
 }  // namespace
 }  // namespace ellipsis

@@ -4,12 +4,19 @@
 // large measured error (the triangles facing the foci, over which the path length is far from
 // linear). The first time a sample picks such a (triangle, bin) candidate, dA/dtau
 // (EllipseSection::area_rate) times the integrand's fall with tau (falloff) is measured at
-// kRateNodes evenly spaced taus of the bin's overlap with the triangle's range, and tau's density
-// is piecewise linear between them plus a uniform share. Where the overlap starts at a minimum on
-// an edge or inside the triangle, the section is born there as a short chord (or a whole small
-// ellipse), so the rate rises as the square root of tau - min (or jumps): the first piece rises
-// as sqrt(x) instead of x. Without that the first piece underestimated the rate near the start by
-// up to 6x, the samples there carrying 2-5x their bin's value. The model only shapes
+// kRateNodes taus of the bin's overlap with the triangle's range, and tau's density is piecewise
+// linear between them plus a uniform share. Where the overlap starts at a minimum on an edge or
+// inside the triangle, the section is born there as a short chord (or a whole small ellipse), so
+// the rate rises as the square root of tau - min (or jumps): the first piece rises as sqrt(x)
+// instead of x. Without that the first piece underestimated the rate near the start by up to 6x,
+// the samples there carrying 2-5x their bin's value. A minimum on an edge close to a vertex ends
+// its rise at that vertex, the lowest (the chord then reaches the vertex and the section turns
+// into the wedge of its two edges): the first piece ends there when that is before the piece's
+// even end, and the other pieces split the rest evenly. (A bunny triangle 2 cm across, facing
+// its spot, its minimum 4 um of path length below that vertex in a range of 680 um: its rate
+// reached its plateau within 10 um, and the square root over an even eighth of the range made
+// the density a tenth of the true one there; one such sample was the worst bin of a 1-sample
+// render, 6.3x its value and 4.2 % of the render's squared error.) The model only shapes
 // probabilities: the estimate divides by the density it sampled from, so it stays unbiased.
 #include <algorithm>
 #include <cmath>
@@ -57,12 +64,18 @@ void EllipsoidalConnection::apply_rate_model(std::uint32_t j, Overlap* o) {
   // the tent has nothing there and the area rises as a square root (one such sample of a
   // bunny triangle carried 44x its bin's value: the worst bin of a 64-sample render, 2.5x).
   if (!ts.rate_model && !(ts.use_tent && born_inside)) return;
+  // The first piece's width: an even share of the overlap, or up to the lowest vertex's tau.
+  const double even = len / kRatePieces;
+  const double first =
+      born_inside && ts.tent.g0 > lo && ts.tent.g0 < lo + even ? ts.tent.g0 - lo : even;
+  const double rest = (len - first) / (kRatePieces - 1);
   if (c.rates < 0) {
     c.rates = std::int32_t(m_rates.size());
     const SectionSetup& st = setup_of(c.index);
     for (int n = 0; n < kRateNodes; ++n) {
-      double t = lo + len * double(n) / kRatePieces;
-      if (n == 0 && lo <= r.min) t = lo + kEndInset * len;
+      double t = n == 0 ? lo : lo + first + rest * double(n - 1);
+      if (n == kRatePieces) t = hi;
+      if (n == 0 && lo <= r.min) t = lo + std::min(kEndInset * len, 0.5 * first);
       if (n == kRatePieces && hi >= r.max) t = hi - kEndInset * len;
       EllipseSection sec;
       const double rate = compute_section(st, t, &sec) ? sec.area_rate() : 0.0;
@@ -75,10 +88,11 @@ void EllipsoidalConnection::apply_rate_model(std::uint32_t j, Overlap* o) {
   }
   o->rate = c.rates;
   o->sqrt_start = born_inside;
+  o->first_piece = first;
   const double* q = &m_rates[std::size_t(c.rates)];
-  const double h = len / kRatePieces;
-  double mass = o->sqrt_start ? sqrt_piece_mass(q[0], q[1], h, 1.0) : 0.5 * h * (q[0] + q[1]);
-  for (int n = 1; n < kRatePieces; ++n) mass += 0.5 * h * (q[n] + q[n + 1]);
+  double mass =
+      o->sqrt_start ? sqrt_piece_mass(q[0], q[1], first, 1.0) : 0.5 * first * (q[0] + q[1]);
+  for (int n = 1; n < kRatePieces; ++n) mass += 0.5 * rest * (q[n] + q[n + 1]);
   // The uniform share as a constant added to every node: the density stays one piecewise
   // function, so one number maps to tau monotonically and the stratification of the bin's
   // samples carries over to tau (a separate uniform branch, as the tent has, split the
@@ -93,12 +107,24 @@ void EllipsoidalConnection::apply_rate_model(std::uint32_t j, Overlap* o) {
   }
 }
 
+// The piece of the model holding tau (0 .. kRatePieces - 1), and tau's share f of it.
+int EllipsoidalConnection::rate_piece(const Overlap& o, double tau, double* f) {
+  const double x = std::clamp(tau - o.lo, 0.0, o.len);
+  if (x < o.first_piece || !(o.len > o.first_piece)) {
+    *f = o.first_piece > 0.0 ? std::min(1.0, x / o.first_piece) : 0.0;
+    return 0;
+  }
+  const double rest = (o.len - o.first_piece) / (kRatePieces - 1);
+  const double y = (x - o.first_piece) / rest;
+  const int j = std::min(int(y), kRatePieces - 2);
+  *f = std::min(1.0, y - j);
+  return j + 1;
+}
+
 double EllipsoidalConnection::rate_density(const Overlap& o, double tau) const {
   const double* q = &m_rates[std::size_t(o.rate)];
-  const double h = o.len / kRatePieces;
-  const double x = std::clamp((tau - o.lo) / h, 0.0, double(kRatePieces));
-  const int j = std::min(int(x), kRatePieces - 1);
-  const double f = x - j;
+  double f;
+  const int j = rate_piece(o, tau, &f);
   const double shape = j == 0 && o.sqrt_start ? std::sqrt(f) : f;
   return std::max(0.0, q[j] + (q[j + 1] - q[j]) * shape) + o.rate_floor;
 }
@@ -106,9 +132,10 @@ double EllipsoidalConnection::rate_density(const Overlap& o, double tau) const {
 // The tau of the model's CDF at w in [0, 1].
 double EllipsoidalConnection::sample_rate_model(const Overlap& o, double w) const {
   const double* q = &m_rates[std::size_t(o.rate)];
-  const double h = o.len / kRatePieces;
+  const double rest = (o.len - o.first_piece) / (kRatePieces - 1);
   double t = w * o.rate_mass;
   for (int j = 0; j < kRatePieces; ++j) {
+    const double h = j == 0 ? o.first_piece : rest;
     const double r0 = q[j] + o.rate_floor, r1 = q[j + 1] + o.rate_floor;
     const bool sqrt_piece = j == 0 && o.sqrt_start;
     const double mass = sqrt_piece ? sqrt_piece_mass(r0, r1, h, 1.0) : 0.5 * h * (r0 + r1);
@@ -116,7 +143,7 @@ double EllipsoidalConnection::sample_rate_model(const Overlap& o, double w) cons
       t -= mass;
       continue;
     }
-    const double base = o.lo + j * h;
+    const double base = j == 0 ? o.lo : o.lo + o.first_piece + (j - 1) * rest;
     if (sqrt_piece) {
       // Bisection on y = sqrt(x / h): the piece's mass is monotone in y (its density >= 0).
       double ylo = 0.0, yhi = 1.0;

@@ -189,13 +189,15 @@ class EllipsoidalConnection {
     double tent_lo = 0, tent_mass = 0;  // tent CDF at lo, and its mass over the overlap
     double beta = 1;                    // uniform share of the tau density in this bin
     // The measured-rate model (ellipsoidal_connection_rates.cpp), where the tent fits badly:
-    // dA/dtau times the integrand's fall with tau at kRateNodes evenly spaced taus of the
-    // overlap, piecewise linear between them, the first piece rising as a square root where the
-    // section is born inside the bin.
+    // dA/dtau times the integrand's fall with tau at kRateNodes taus of the overlap, piecewise
+    // linear between them, the first piece rising as a square root where the section is born
+    // inside the bin (and ending at the lowest vertex's tau where that comes first); the other
+    // pieces split the rest evenly.
     std::int32_t rate = -1;  // the nodes in m_rates (-1: the tent's or the uniform density)
     bool sqrt_start = false;
-    double rate_floor = 0;  // added to every node: the uniform share
-    double rate_mass = 0;   // the model's integral over the overlap
+    double first_piece = 0;  // the first piece's width (the others: (len - it) / (pieces - 1))
+    double rate_floor = 0;   // added to every node: the uniform share
+    double rate_mass = 0;    // the model's integral over the overlap
   };
   // Pieces of the measured-rate model per bin: 2 pieces made a bunny render's error larger than
   // the tent's, 4 gained less than 8, 16 no more than 8.
@@ -267,6 +269,7 @@ class EllipsoidalConnection {
   // the first time it is picked) into o, when its triangle has the model.
   void apply_rate_model(std::uint32_t j, Overlap* o);
   double rate_density(const Overlap& o, double tau) const;
+  static int rate_piece(const Overlap& o, double tau, double* f);
   double sample_rate_model(const Overlap& o, double w) const;
   std::uint32_t bin_begin(int k) const { return m_bin_cands[std::size_t(k - m_k0)]; }
   std::uint32_t bin_end(int k) const { return m_bin_cands[std::size_t(k - m_k0) + 1]; }
