@@ -4,7 +4,6 @@
 // floor of a first pass cut short.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -202,27 +201,6 @@ TEST(PassSchedule, FittedPassesFillTheBudget) {
         [&](std::uint64_t, std::size_t, long long s) { spin(setup + double(s) * per); });
     ASSERT_FALSE(first_stalled.samples.empty());
     EXPECT_GE(first_stalled.samples.front(), 250);
-  }
-
-  // A pilot whose 1-sample timing is 22 % too long (a unit really costs 12 ms + 4 ms per sample,
-  // the bunny's proportions; the pilot then puts 16 ms into the setup and 3.5 ms per sample): its
-  // plan is 1 sample where 2 fit (0.34 s over 16 blocks). The segments' timings at that one count
-  // scale the pilot's line, so the next segments run 2 or 3 samples; attributing the difference
-  // to the per-sample cost alone kept 1 for 5 of the 16 segments.
-  {
-    const double setup2 = 12e-3, per2 = 4e-3;
-    PassLimits tight;
-    tight.budget_seconds = 0.34;
-    const PassRecord r2 = run_passes(
-        blocks, tight,
-        [&](long long s) {
-          const double t = double(blocks) * (setup2 + double(s) * per2);
-          return s == 1 ? 1.22 * t : t;
-        },
-        [&](std::uint64_t, std::size_t, long long s) { spin(setup2 + double(s) * per2); });
-    ASSERT_EQ(r2.samples.size(), kSegments);
-    EXPECT_EQ(r2.samples.front(), 1);
-    EXPECT_LE(std::count(r2.samples.begin(), r2.samples.end(), 1ll), 2);
   }
 
   // With a cost measured before (the next laser spot of an exhaustive capture) the pilot does

@@ -195,36 +195,6 @@ UnitCost run_pilot(const std::function<double(long long)>& probe, std::size_t bl
   }
 }
 
-// The cost after the segments done (measured seconds for units_done units of unit_samples
-// samples in all), from the plan's cost `planned` and the previous estimate `cost`. While every
-// segment ran one sample their timings fix only the cost of one sample, not its split into setup
-// and per-sample: the planned line is scaled to them (its split kept). Attributing the whole
-// difference to the per-sample cost instead, as below, fed on itself when the pilot had put too
-// much into the setup and planned one sample: each 1-sample segment then measured a larger
-// per-sample cost and planned 1 again (a bunny render at a 1 s budget: segments of 1, 1, 1, 1, 1,
-// 1, 1, 1, 2, 2, 2, 3, 3, 4, 4, 5 samples where 2 and 3 fit, 2.8 % against 2.0 %). Otherwise the
-// setup is at most what the units took each (a pilot timing that caught a stall, its setup far
-// too large, must not plan one sample for the rest) and the per-sample cost is what the rest of
-// the time measured. Either way the per-sample cost is at least kMinPerSampleShare of the mean.
-UnitCost corrected_cost(const UnitCost& planned, UnitCost cost, bool only_one_sample,
-                        double measured, double units_done, double unit_samples) {
-  const double floor = kMinPerSampleShare * measured / unit_samples;
-  const double predicted = planned.setup * units_done + planned.per_sample * unit_samples;
-  if (only_one_sample && predicted > 0.0) {
-    const double c = measured / predicted;
-    cost.setup = c * planned.setup;
-    cost.per_sample = c * planned.per_sample;
-    if (cost.per_sample < floor) {
-      cost.per_sample = floor;
-      cost.setup = std::max(0.0, (measured - floor * unit_samples) / units_done);
-    }
-    return cost;
-  }
-  cost.setup = std::min(cost.setup, measured / units_done);
-  cost.per_sample = std::max((measured - cost.setup * units_done) / unit_samples, floor);
-  return cost;
-}
-
 }  // namespace
 
 PassRecord run_passes(std::size_t blocks, const PassLimits& limits,
@@ -246,12 +216,8 @@ PassRecord run_passes(std::size_t blocks, const PassLimits& limits,
   UnitCost cost = limits.model && limits.model->per_sample > 0.0
                       ? *limits.model
                       : run_pilot(probe, blocks, limits.budget_seconds);
-  // What the segments done measured: seconds, units, and units x samples; whether they all ran
-  // one sample count (`count`, the last one's).
+  // What the segments done measured: seconds, units, and units x samples.
   double measured = 0.0, units_done = 0.0, unit_samples = 0.0;
-  const UnitCost planned = cost;
-  bool one_count = true;
-  long long count = 0;
   for (std::size_t i = 0;; ++i) {
     const std::size_t g = i % k;
     const std::uint64_t pass = i / k;
@@ -274,10 +240,11 @@ PassRecord run_passes(std::size_t blocks, const PassLimits& limits,
     measured += seconds_since(ts);
     units_done += double(n);
     unit_samples += double(n) * double(s);
-    one_count = one_count && (count == 0 || s == count);
-    count = s;
-    cost =
-        corrected_cost(planned, cost, one_count && count == 1, measured, units_done, unit_samples);
+    // A unit's setup is at most what the units done took each: a pilot timing that caught a
+    // stall (its setup estimate then far too large) must not plan one sample for the rest.
+    cost.setup = std::min(cost.setup, measured / units_done);
+    cost.per_sample = std::max((measured - cost.setup * units_done) / unit_samples,
+                               kMinPerSampleShare * measured / unit_samples);
   }
   if (limits.model) *limits.model = cost;
   return rec;

@@ -18,13 +18,12 @@
 // a block's cost as setup + s x per_sample; each segment then gets the samples predicted to let the
 // rest of the pass end within kFill of the time left, rounded to the nearest whole sample, with the
 // per-sample cost that the segments done measured (and the setup no larger than their time per
-// unit: a pilot timing that caught a stall is not believed; while they all ran one sample, which
-// cannot tell setup from per-sample cost, the pilot's cost scaled to their timings). So the first
-// segment is planned by the pilot and the later ones correct it. Time left after pass 0 goes to a
-// further pass fitted the same way, while at least one sample fits. Claiming stops at B; blocks
-// that pass 0 did not reach then get one sample each (the floor of any budget: every pair is
-// estimated), so a render ends within one unit of B plus, when the plan was far off, that floor for
-// the blocks left. render.samples does not limit a budget.
+// unit: a pilot timing that caught a stall is not believed). So the first segment is planned
+// by the pilot and the later ones correct it. Time left after pass 0 goes to a further pass fitted
+// the same way, while at least one sample fits. Claiming stops at B; blocks that pass 0 did not
+// reach then get one sample each (the floor of any budget: every pair is estimated), so a render
+// ends within one unit of B plus, when the plan was far off, that floor for the blocks left.
+// render.samples does not limit a budget.
 //
 // Each block is normalised by its own sample total, so every pair's estimate is the
 // sample-weighted mean of independent, unbiased pass estimates: unbiased.
