@@ -169,10 +169,11 @@ namespace {
 // kPilotShare of the budget: the cost per sample falls with the samples (they reuse what a pair
 // set up), so the pilot times near the plan's own count where that is cheap. Each count's timing
 // is the smaller of its two runs (kPilotRuns): the pilot's runs take milliseconds, and a stall
-// only lengthens one. A stalled run at s samples alone made the per-sample cost several times
-// too large and the setup 0, which the segments cannot correct while they all run one sample
-// (their timings at one count do not separate the two): one bunny render in 15 at a 1 s budget
-// planned 1, 1, 1, 1, 1, 2, ... samples where the others planned 2 or 3 throughout.
+// only lengthens one (one bunny render in 15 at a 1 s budget planned 1, 1, 1, 1, 1, 2, ...
+// samples where the others planned 2 or 3 throughout; none in 30 with two runs). A plan of one
+// sample is what the segments correct worst: their timings at one count do not separate the
+// setup from the per-sample cost (docs/bench.md: a 1-sample timing ~20 % long in both runs
+// still planned 1 where 2 fit, once in 40 renders).
 UnitCost run_pilot(const std::function<double(long long)>& probe, std::size_t blocks,
                    double budget) {
   const auto t0 = Clock::now();
