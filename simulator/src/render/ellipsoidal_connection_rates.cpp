@@ -15,7 +15,7 @@
 // even end, and the other pieces split the rest evenly. (A bunny triangle 2 cm across, facing
 // its spot, its minimum 4 um of path length below that vertex in a range of 680 um: its rate
 // reached its plateau within 10 um, and the square root over an even eighth of the range made
-// the density a tenth of the true one there; one such sample was the worst bin of a 1-sample
+// the density a sixth of the true one there; one such sample was the worst bin of a 1-sample
 // render, 6.3x its value and 4.2 % of the render's squared error.) The model only shapes
 // probabilities: the estimate divides by the density it sampled from, so it stays unbiased.
 #include <algorithm>
