@@ -68,7 +68,7 @@ void EllipsoidalConnection::apply_rate_model(std::uint32_t j, Overlap* o) {
   const double even = len / kRatePieces;
   const double first =
       born_inside && ts.tent.g0 > lo && ts.tent.g0 < lo + even ? ts.tent.g0 - lo : even;
-  const double rest = (len - first) / (kRatePieces - 1);
+  const double rest = Overlap::other_piece(len, first);
   if (c.rates < 0) {
     c.rates = std::int32_t(m_rates.size());
     const SectionSetup& st = setup_of(c.index);
@@ -114,8 +114,7 @@ int EllipsoidalConnection::rate_piece(const Overlap& o, double tau, double* f) {
     *f = o.first_piece > 0.0 ? std::min(1.0, x / o.first_piece) : 0.0;
     return 0;
   }
-  const double rest = (o.len - o.first_piece) / (kRatePieces - 1);
-  const double y = (x - o.first_piece) / rest;
+  const double y = (x - o.first_piece) / o.other_piece();
   const int j = std::min(int(y), kRatePieces - 2);
   *f = std::min(1.0, y - j);
   return j + 1;
@@ -132,7 +131,7 @@ double EllipsoidalConnection::rate_density(const Overlap& o, double tau) const {
 // The tau of the model's CDF at w in [0, 1].
 double EllipsoidalConnection::sample_rate_model(const Overlap& o, double w) const {
   const double* q = &m_rates[std::size_t(o.rate)];
-  const double rest = (o.len - o.first_piece) / (kRatePieces - 1);
+  const double rest = o.other_piece();
   double t = w * o.rate_mass;
   for (int j = 0; j < kRatePieces; ++j) {
     const double h = j == 0 ? o.first_piece : rest;

@@ -195,9 +195,14 @@ class EllipsoidalConnection {
     // pieces split the rest evenly.
     std::int32_t rate = -1;  // the nodes in m_rates (-1: the tent's or the uniform density)
     bool sqrt_start = false;
-    double first_piece = 0;  // the first piece's width (the others: (len - it) / (pieces - 1))
+    double first_piece = 0;  // the first piece's width
     double rate_floor = 0;   // added to every node: the uniform share
     double rate_mass = 0;    // the model's integral over the overlap
+    // The width of each of the other pieces, which split the rest of the overlap evenly.
+    static double other_piece(double len, double first) {
+      return (len - first) / (kRatePieces - 1);
+    }
+    double other_piece() const { return other_piece(len, first_piece); }
   };
   // Pieces of the measured-rate model per bin: 2 pieces made a bunny render's error larger than
   // the tent's, 4 gained less than 8, 16 no more than 8.
