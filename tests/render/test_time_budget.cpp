@@ -203,6 +203,29 @@ TEST(PassSchedule, FittedPassesFillTheBudget) {
     EXPECT_GE(first_stalled.samples.front(), 250);
   }
 
+  // A pilot whose 1-sample timing is 22 % long in both runs, on units whose setup is 3x a
+  // sample's (the bunny's ratio: 3 ms + s x 1 ms) and a budget where 2 samples fit (0.95 x
+  // 0.085 s / 16 = 5.05 ms a unit): its setup comes out 34 % too large (4.0 ms) and its plan, 1.2
+  // samples, rounds to 1. The segments' own timings bound the setup by what a unit took less the
+  // pilot's slope times its samples, so the next segments plan 2. (Bounded by what a unit took
+  // alone, 1-sample segments cannot correct that setup.)
+  {
+    const double s3 = 3e-3, p1 = 1e-3;
+    PassLimits tight;
+    tight.budget_seconds = 0.085;
+    const PassRecord long_first = run_passes(
+        blocks, tight,
+        [&](long long s) {
+          const double t = double(blocks) * (s3 + double(s) * p1);
+          return s == 1 ? 1.22 * t : t;
+        },
+        [&](std::uint64_t, std::size_t, long long s) { spin(s3 + double(s) * p1); });
+    ASSERT_EQ(long_first.samples.size(), kSegments);
+    EXPECT_EQ(long_first.samples[0], 1);  // planned from the pilot alone
+    const auto ones = std::count(long_first.samples.begin(), long_first.samples.end(), 1ll);
+    EXPECT_LE(ones, 2) << "segments planned at one sample";
+  }
+
   // With a cost measured before (the next laser spot of an exhaustive capture) the pilot does
   // not run, and the plan is about the same.
   UnitCost model;

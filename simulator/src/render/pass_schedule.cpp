@@ -170,12 +170,12 @@ namespace {
 // set up), so the pilot times near the plan's own count where that is cheap. Each count's timing
 // is the smaller of its two runs (kPilotRuns): the pilot's runs take milliseconds, and a stall
 // only lengthens one (one bunny render in 15 at a 1 s budget planned 1, 1, 1, 1, 1, 2, ...
-// samples where the others planned 2 or 3 throughout; none in 30 with two runs). A plan of one
-// sample is what the segments correct worst: their timings at one count do not separate the
-// setup from the per-sample cost (docs/bench.md: a 1-sample timing ~20 % long in both runs
-// still planned 1 where 2 fit, once in 40 renders).
-UnitCost run_pilot(const std::function<double(long long)>& probe, std::size_t blocks,
-                   double budget) {
+// samples where the others planned 2 or 3 throughout; none in 30 with two runs). A 1-sample
+// timing long in both runs is what setup_bound corrects.
+// `slope`: the per-sample cost the timings measured (for setup_bound), 0 where their difference
+// was below the floor pilot_cost puts under it (the slope is then not a measurement).
+UnitCost run_pilot(const std::function<double(long long)>& probe, std::size_t blocks, double budget,
+                   double* slope) {
   const auto t0 = Clock::now();
   const auto timing = [&probe](long long s) {
     double best = probe(s);
@@ -186,14 +186,35 @@ UnitCost run_pilot(const std::function<double(long long)>& probe, std::size_t bl
   long long s = kPilotSamples;
   for (;;) {
     const auto ts_start = Clock::now();
-    const UnitCost cost = pilot_cost(t1, timing(s), s, blocks);
+    const double ts = timing(s);
+    const UnitCost cost = pilot_cost(t1, ts, s, blocks);
     const double last = seconds_since(ts_start) / double(kPilotRuns);
+    const double k = double(s);
+    *slope = (ts - t1) / (k - 1.0) > kMinPerSampleShare * ts / k ? cost.per_sample : 0.0;
     const long long plan = fit_units(cost, blocks, budget - seconds_since(t0));
     if (plan < 8 * s || s >= kSampleCeiling / 8 ||
         seconds_since(t0) + double(kPilotRuns) * 8.0 * last > kPilotShare * budget)
       return cost;
     s *= 8;
   }
+}
+
+// The largest setup the segments done allow (per_unit: their seconds per unit, mean_samples:
+// their samples per unit): what a unit took less the pilot's measured slope times its samples
+// (slope 0 where the pilot measured none, or where the cost was carried from another render:
+// what a unit took). The pilot's timings at 1 and at kPilotSamples samples fix its slope to
+// within a seventh of a timing's error, but its setup takes the whole error of the 1-sample
+// timing: one whose 1-sample timing was ~20 % long in both runs had a setup ~30 % too large,
+// which the bound without the slope could not correct while the segments ran one sample each
+// (the per-sample cost fitted to them under that setup fell to its floor, and a plan of 1.4
+// samples rounded to 1 segment after segment; docs/bench.md). Only the setup is bounded: the
+// segments' line still passes through their own timing, with a slope no smaller than the
+// pilot's, so the slope the segments fit is never taken from the pilot alone (setting it to the
+// pilot's was tried: on the 10^6-triangle bunny, whose per-sample cost falls with the samples
+// and whose pilot slopes differ by 45 % between renders, the segments then swung between 11 and
+// 16 samples and the last ran into the deadline).
+double setup_bound(double slope, double per_unit, double mean_samples) {
+  return std::max(0.0, per_unit - slope * mean_samples);
 }
 
 }  // namespace
@@ -214,9 +235,11 @@ PassRecord run_passes(std::size_t blocks, const PassLimits& limits,
   const auto t0 = Clock::now();
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                                  std::chrono::duration<double>(limits.budget_seconds));
+  // The pilot's measured slope (setup_bound; 0 with a carried cost).
+  double slope = 0.0;
   UnitCost cost = limits.model && limits.model->per_sample > 0.0
                       ? *limits.model
-                      : run_pilot(probe, blocks, limits.budget_seconds);
+                      : run_pilot(probe, blocks, limits.budget_seconds, &slope);
   // What the segments done measured: seconds, units, and units x samples.
   double measured = 0.0, units_done = 0.0, unit_samples = 0.0;
   for (std::size_t i = 0;; ++i) {
@@ -241,9 +264,8 @@ PassRecord run_passes(std::size_t blocks, const PassLimits& limits,
     measured += seconds_since(ts);
     units_done += double(n);
     unit_samples += double(n) * double(s);
-    // A unit's setup is at most what the units done took each: a pilot timing that caught a
-    // stall (its setup estimate then far too large) must not plan one sample for the rest.
-    cost.setup = std::min(cost.setup, measured / units_done);
+    cost.setup =
+        std::min(cost.setup, setup_bound(slope, measured / units_done, unit_samples / units_done));
     cost.per_sample = std::max((measured - cost.setup * units_done) / unit_samples,
                                kMinPerSampleShare * measured / unit_samples);
   }

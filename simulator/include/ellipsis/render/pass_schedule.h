@@ -18,7 +18,8 @@
 // a block's cost as setup + s x per_sample; each segment then gets the samples predicted to let the
 // rest of the pass end within kFill of the time left, rounded to the nearest whole sample, with the
 // per-sample cost that the segments done measured (and the setup no larger than their time per
-// unit: a pilot timing that caught a stall is not believed). So the first segment is planned
+// unit less the pilot's measured slope times their samples: a pilot timing that caught a stall,
+// or a 1-sample timing long in both runs, is not believed). So the first segment is planned
 // by the pilot and the later ones correct it. Time left after pass 0 goes to a further pass fitted
 // the same way, while at least one sample fits. Claiming stops at B; blocks that pass 0 did not
 // reach then get one sample each (the floor of any budget: every pair is estimated), so a render
