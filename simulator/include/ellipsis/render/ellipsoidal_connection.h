@@ -178,6 +178,11 @@ class EllipsoidalConnection {
   // A triangle in one bin. Kept small (the build writes one per triangle and bin it spans,
   // ~10^4 per scan point on the bunny): what only the chosen one needs is recomputed on pick.
   struct Candidate {
+    // Left unset by default: build() writes every candidate it makes room for, and zeroing the
+    // ~10^4 a scan point makes first (256 KB) was 3 % of a 1-sample bunny render.
+    Candidate() {}
+    Candidate(std::uint32_t i, std::int32_t r, double weight, double c)
+        : index(i), rates(r), p(weight), cdf(c) {}
     std::uint32_t index;  // into m_slots
     std::int32_t rates;   // its measured-rate nodes in m_rates, once picked (-1: none yet)
     double p;             // pick weight, then its probability in the bin
