@@ -4,6 +4,7 @@
 // floor of a first pass cut short.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -203,29 +204,6 @@ TEST(PassSchedule, FittedPassesFillTheBudget) {
     EXPECT_GE(first_stalled.samples.front(), 250);
   }
 
-  // A pilot whose 1-sample timing is 22 % long in both runs, on units whose setup is 3x a
-  // sample's (the bunny's ratio: 3 ms + s x 1 ms) and a budget where 2 samples fit (0.95 x
-  // 0.085 s / 16 = 5.05 ms a unit): its setup comes out 34 % too large (4.0 ms) and its plan, 1.2
-  // samples, rounds to 1. The segments' own timings bound the setup by what a unit took less the
-  // pilot's slope times its samples, so the next segments plan 2. (Bounded by what a unit took
-  // alone, 1-sample segments cannot correct that setup.)
-  {
-    const double s3 = 3e-3, p1 = 1e-3;
-    PassLimits tight;
-    tight.budget_seconds = 0.085;
-    const PassRecord long_first = run_passes(
-        blocks, tight,
-        [&](long long s) {
-          const double t = double(blocks) * (s3 + double(s) * p1);
-          return s == 1 ? 1.22 * t : t;
-        },
-        [&](std::uint64_t, std::size_t, long long s) { spin(s3 + double(s) * p1); });
-    ASSERT_EQ(long_first.samples.size(), kSegments);
-    EXPECT_EQ(long_first.samples[0], 1);  // planned from the pilot alone
-    const auto ones = std::count(long_first.samples.begin(), long_first.samples.end(), 1ll);
-    EXPECT_LE(ones, 2) << "segments planned at one sample";
-  }
-
   // With a cost measured before (the next laser spot of an exhaustive capture) the pilot does
   // not run, and the plan is about the same.
   UnitCost model;
@@ -251,6 +229,46 @@ TEST(PassSchedule, FittedPassesFillTheBudget) {
   ASSERT_FALSE(again.samples.empty());
   EXPECT_NEAR(double(again.samples[0]), double(nearest_units(carried, blocks, 0.2)), 1.0);
   EXPECT_GE(again.min_samples(), 1);
+}
+
+// A pilot whose 1-sample timing is 22 % long in both runs, on units whose setup is 3x a
+// sample's (the bunny's ratio: 30 ms + s x 10 ms, 16 blocks, 1 thread) and a budget where 2
+// samples fit (0.95 x 0.85 s / 16 = 50.5 ms a unit): its setup comes out 34 % too large (40 ms)
+// and its plan, 1.2 samples, rounds to 1. The segments bound the setup by what a unit took less
+// the pilot's slope times its samples, so the later segments plan as after a true pilot. (Bounded
+// by what a unit took alone, 1-sample segments could not correct that setup: 5 of 16 segments
+// at one sample, then up to 4 to catch up.) Compared with a true pilot's render rather than with
+// fixed counts, so that a loaded machine, which lengthens both, does not fail it.
+TEST(PassSchedule, LongOneSampleTimingDoesNotHoldThePlanAtOne) {
+  using Clock = std::chrono::steady_clock;
+  const std::size_t blocks = kSegments;
+  const auto spin = [](double seconds) {
+    const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(seconds));
+    while (Clock::now() < end) {
+    }
+  };
+  const double setup = 30e-3, per = 10e-3;
+  ThreadLimit one(1);
+  PassLimits limits;
+  limits.budget_seconds = 0.85;
+  const auto unit = [&](std::uint64_t, std::size_t, long long s) { spin(setup + double(s) * per); };
+  const auto render = [&](double one_sample_factor) {
+    return run_passes(
+        blocks, limits,
+        [&](long long s) {
+          const double t = double(blocks) * (setup + double(s) * per);
+          return s == 1 ? one_sample_factor * t : t;
+        },
+        unit);
+  };
+  const auto ones = [](const PassRecord& r) {
+    return std::count(r.samples.begin(), r.samples.end(), 1ll);
+  };
+  const PassRecord truthful = render(1.0), long_first = render(1.22);
+  ASSERT_FALSE(long_first.samples.empty());
+  EXPECT_EQ(long_first.samples[0], 1);  // planned from the pilot alone
+  EXPECT_LE(ones(long_first), ones(truthful) + 1) << "segments planned at one sample";
 }
 
 // One pass of 2^20 samples per bin would take hours; the budget still holds (the first pass, one

@@ -179,7 +179,7 @@ class EllipsoidalConnection {
   // ~10^4 per scan point on the bunny): what only the chosen one needs is recomputed on pick.
   struct Candidate {
     // Left unset by default: build() writes every candidate it makes room for, and zeroing the
-    // ~10^4 a scan point makes first (256 KB) was 3 % of a 1-sample bunny render.
+    // ~10^4 a scan point makes first (256 KB) cost ~1 % of a 1-sample bunny render.
     Candidate() {}
     Candidate(std::uint32_t i, std::int32_t r, double weight, double c)
         : index(i), rates(r), p(weight), cdf(c) {}
