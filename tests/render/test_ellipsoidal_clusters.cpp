@@ -121,12 +121,18 @@ TEST(EllipsoidalClusters, CutCoversEveryTriangleOnceWithItsAreaMoments) {
 // two-level estimate of point 0's bin 3 is bimodal (a stratum that picks a cluster or not: 15
 // of 48 seeds at 4.6e-5, 33 at 5.35e-5, mean 5.12e-5 +- 0.05 against the one-level 5.195e-5 +-
 // 0.01), and 16 seeds that drew the high mode 15 times gave z = 9 on a spread they understate.
+// Also with a guide budget too small for a guide per triangle (20,000 rays: not even the four
+// corners for 20,480 triangles), where the triangles take their cluster's guide weights.
 TEST(EllipsoidalClusters, AgreeWithTheOneLevelChoicePerBin) {
   const RenderConfig two = parse(sphere_scene(5, "samples: 16, cluster_above: 0"));
+  const RenderConfig by_cluster =
+      parse(sphere_scene(5, "samples: 16, cluster_above: 0, guide_rays: 20000"));
   const RenderConfig one = parse(sphere_scene(5, "samples: 16, cluster_above: 1000000000"));
   for (int point : {0, 3}) {
     const test::BinStats a = replicate(two, 40, point), b = replicate(one, 40, point);
     expect_same_mean(a, b, "point " + std::to_string(point));
+    expect_same_mean(replicate(by_cluster, 40, point), b,
+                     "cluster guide weights, point " + std::to_string(point));
   }
 }
 

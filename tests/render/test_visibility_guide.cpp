@@ -56,6 +56,17 @@ TEST(VisibilityGuide, StrideFollowsTheRayBudget) {
   EXPECT_TRUE(none.empty());
   EXPECT_EQ(none.weight(4, 0), 1.0);
   EXPECT_TRUE(VisibilityGuide(rays, s.geometry.sensors, s.centroids, s.diameters, 0).empty());
+  // The anchors a budget gives, without tracing: the same lattices.
+  EXPECT_EQ(VisibilityGuide::anchors(s.geometry.sensors, 4, 36), 9u);
+  EXPECT_EQ(VisibilityGuide::anchors(s.geometry.sensors, 4, 35), 5u);
+  EXPECT_EQ(VisibilityGuide::anchors(s.geometry.sensors, 4, 1), 0u);
+  EXPECT_EQ(VisibilityGuide::anchors(s.geometry.sensors, 4, 0), 0u);
+  // The 940,544-triangle bunny's 16 x 16 scan at the default 1.5e6 rays: the four corners only
+  // (which is why a clustered mesh's triangles then take their cluster's weights).
+  SpotGrid grid;
+  grid.nx = grid.ny = 16;
+  EXPECT_EQ(VisibilityGuide::anchors(grid, 940544, 1.5e6), 4u);
+  EXPECT_EQ(VisibilityGuide::anchors(grid, 940544 / 16, 3.5 * 1.5e6), 81u);
 }
 
 TEST(VisibilityGuide, ExactAtAnchorsAndBilinearBetween) {

@@ -28,7 +28,9 @@
 //   - the visibility guide (render.guide_rays, visibility_guide.h): rays from coarse lattices of
 //     laser and sensor spots to every triangle's centroid scale the importance, floored at 5 %
 //     (50 % where a nearby anchor sees it), so hidden triangles are rarely picked (each sample's
-//     visibility is still its own rays).
+//     visibility is still its own rays). On a clustered mesh whose triangles are too many for a
+//     useful guide of their own, the rays go to the clusters' representatives only, and a
+//     triangle takes its cluster's weights (kMinGuideAnchors).
 // Each estimate is unbiased for I_k; nothing is spent on bins outside the scene's range.
 //
 // Visibility shortcuts (exact, render.visibility still true): if all triangles lie in one
@@ -98,6 +100,20 @@ constexpr double kConeShare = 0.1;
 // one pair in kPairProbeShare, between kMinPairProbes and kMaxPairProbes, spread over the
 // capture (64 on a 64 x 64 scan: 1.6 % of a pass's setups).
 constexpr double kPairShareMin = 0.25, kPairShareMax = 4.0;
+
+// A clustered mesh's guide per triangle is built only where render.guide_rays gives it at least
+// this many anchors (a 4 x 4 lattice), or every spot of a smaller grid. Below, it says next to
+// nothing: on the 940,544-triangle bunny (16x16 scan) 1.5e6 rays left the grid's four corners as
+// its only anchors (3.8e6 rays). Its triangles then take their cluster's weights (a cluster, at
+// most ConnectionMesh::kClusterTriangles triangles, is a patch millimetres across there, seen or
+// hidden nearly as one), and the clusters' guide gets kClusterGuideRays x render.guide_rays. On
+// that bunny at 4 samples: rel L2 2.88 % -> 2.83 % with the clusters' weights at 1x (scene 3.3 ->
+// 2.7 s), 2.71 % at 3.5x (5.3e6 rays, a 9 x 9 lattice; scene 3.0 s); a guide per triangle of 5e7
+// rays gave 2.64 % in a 12.4 s scene. Where the triangles are large (the 3674-triangle bunny
+// forced into clusters of 16, each several centimetres across), their own guide is the better
+// one: cluster weights there made some visible triangles' picks 5x too rare.
+constexpr std::size_t kMinGuideAnchors = 16;
+constexpr double kClusterGuideRays = 3.5;
 constexpr std::size_t kPairProbeShare = 16, kMinPairProbes = 8, kMaxPairProbes = 64;
 
 // Latin-hypercube pairing of a bin's arc numbers, up to this many samples per bin (beyond,
@@ -154,14 +170,32 @@ class EllipsoidalEstimator final : public Estimator {
     // sample). A planar scene needs none: every centroid is visible, the weights would all be 1.
     const long long guide_rays = ellipsoidal_options(config).guide_rays;
     const bool guided = m_visibility != VisibilityMode::None && !coplanar_scene() && guide_rays > 0;
-    if (guided) {
+    const auto fine_enough = [&](const SpotGrid& grid) {
+      const std::size_t spots = std::size_t(grid.nx) * std::size_t(grid.ny);
+      return VisibilityGuide::anchors(grid, n, double(guide_rays)) >=
+             std::min(spots, kMinGuideAnchors);
+    };
+    const bool by_triangle =
+        guided && (!m_clustered || (fine_enough(g.sensors) &&
+                                    (g.mode == CaptureMode::Confocal || fine_enough(g.lasers))));
+    if (by_triangle) {
       const double budget = double(guide_rays);
       m_sensor_guide = VisibilityGuide(rays, g.sensors, m_centroid, m_mesh.diameter, budget);
       if (g.mode != CaptureMode::Confocal)
         m_laser_guide = VisibilityGuide(rays, g.lasers, m_centroid, m_mesh.diameter, budget);
     }
     gather_slot_order();
-    if (m_clustered) gather_representatives(guided ? double(guide_rays) : 0.0);
+    if (m_clustered) {
+      const double scale = guided && !by_triangle ? kClusterGuideRays : 1.0;
+      gather_representatives(guided ? scale * double(guide_rays) : 0.0);
+    }
+    if (guided && !by_triangle) {  // kMinGuideAnchors: the triangles take their cluster's weights
+      m_slot_cluster.assign(m_mesh.bvh.size(), 0);
+      for (std::uint32_t c = 0; c < m_mesh.clusters.size(); ++c) {
+        const ConnectionMesh::Cluster& cl = m_mesh.clusters[c];
+        std::fill(m_slot_cluster.begin() + cl.slot_begin, m_slot_cluster.begin() + cl.slot_end, c);
+      }
+    }
   }
 
   const char* name() const override { return "ellipsoidal"; }
@@ -209,9 +243,15 @@ class EllipsoidalEstimator final : public Estimator {
     // A triangle's importance, by its BVH leaf slot (the connection's order: its reads then run
     // through the slot-ordered copies in order).
     const auto importance_of = [this, li, si, one_leg, &l, &s](std::uint32_t slot) {
-      const double ws = m_sensor_guide.weight(si, slot);
-      const double wl =
-          one_leg ? 1.0 : (m_laser_guide.empty() ? 1.0 : m_laser_guide.weight(li, slot));
+      // Its cluster's guide weights where its own guide would be too coarse (kMinGuideAnchors).
+      const bool by_cluster = !m_slot_cluster.empty();
+      const std::uint32_t c = by_cluster ? m_slot_cluster[slot] : 0;
+      const double ws =
+          by_cluster ? m_cluster_sensor_guide.weight(si, c) : m_sensor_guide.weight(si, slot);
+      const double wl = one_leg ? 1.0
+                        : by_cluster
+                            ? m_cluster_laser_guide.weight(li, c)
+                            : (m_laser_guide.empty() ? 1.0 : m_laser_guide.weight(li, slot));
       // At the guide's floor (hidden from the four anchors of a grid, or nearly): picked at a
       // fifth of the weight and its samples mostly occluded, so the cheap uniform tau model
       // will do (still p > 0: unbiased).
@@ -274,10 +314,11 @@ class EllipsoidalEstimator final : public Estimator {
                                    cl.normal_moment, m_scene.albedo[id], cl.area});
     }
     if (!(guide_rays > 0.0)) return;
-    // The clusters' guides: rays to the representatives' centroids from their own lattice, with
-    // the same budget as the triangles' (a 16th of the targets: ~16x the anchors). (Counting
-    // a cluster visible where any of its triangles is, instead of its representative, made a
-    // 940,544-triangle bunny's error 2 % larger at 8 samples.)
+    // The clusters' guides, the only ones of a clustered mesh (kClusterGuideRays): rays to the
+    // representatives' centroids from their own lattice (a 16th of the targets: ~16x the
+    // anchors of a guide per triangle at the same budget). (Counting a cluster visible where any
+    // of its triangles is, instead of its representative, made a 940,544-triangle bunny's error
+    // 2 % larger at 8 samples.)
     m_cluster_sensor_guide =
         VisibilityGuide(m_rays, m_geometry.sensors, centroids, diameters, guide_rays);
     if (m_geometry.mode != CaptureMode::Confocal)
@@ -490,6 +531,9 @@ class EllipsoidalEstimator final : public Estimator {
   const CaptureGeometry& m_geometry;
   PathLengthBvh m_bvh;
   ConnectionMesh m_mesh;
+  // Each BVH leaf slot's cluster, where the triangles take their cluster's guide weights
+  // (kMinGuideAnchors); empty otherwise.
+  std::vector<std::uint32_t> m_slot_cluster;
   mutable tbb::enumerable_thread_specific<Scratch> m_scratch;
   std::vector<Vec3> m_normal, m_centroid;  // by original id
   std::vector<Vec3> m_slot_centroid;       // in the BVH's leaf order (gather_slot_order)

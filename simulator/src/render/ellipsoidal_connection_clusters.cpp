@@ -14,6 +14,38 @@ namespace {
 // Uniform share of a cluster's modelled path-length density (over its box's range): keeps every
 // bin the box reaches choosable whatever the bump model says.
 constexpr double kClusterUniformShare = 0.02;
+// The rest of the model: the bump (core/bspline_bump.h) mixed with a flat density of the same
+// mean and spread (uniform over mean +- sqrt(3) sigma), this much of it. A patch a few
+// millimetres across is nearly planar, and a planar patch's area over path length is flat-topped
+// with steep sides (a uniform for a strip across the gradient, a trapezoid for a square), where
+// the bump is rounded: at the edges of a uniform of its spread its density is a third of the
+// uniform's, so a flat cluster's edge bins were picked a third as often as its area there asks. On
+// the 940,544-triangle bunny at 4 samples (16x16 scan, the clusters' guide): rel L2 2.71 % with the
+// bump alone, 2.49 % with half of each, 2.67 % at 0.8 flat, 3.79 % flat alone; a flat part 0.8x
+// or 1.3x as wide, 3.06 % and 3.36 %. (Each cluster's exact share, the sum of its triangles'
+// pick weights, would give 1.24 %: the cluster choice is then the one-level choice, at the cost
+// of setting up every triangle.)
+constexpr double kClusterFlatShare = 0.5;
+const double kSqrt3 = std::sqrt(3.0);
+
+// The cluster's modelled distribution of path length (without the box's uniform share).
+class ClusterTauModel {
+ public:
+  ClusterTauModel(double mean, double sigma)
+      : m_bump(mean, sigma),
+        m_start(mean - kSqrt3 * sigma),
+        m_inv_width(sigma > 0.0 ? 0.5 / (kSqrt3 * sigma) : 0.0),
+        m_mean(mean) {}
+  double cdf(double t) const {
+    const double flat = m_inv_width > 0.0 ? std::clamp((t - m_start) * m_inv_width, 0.0, 1.0)
+                                          : (t >= m_mean ? 1.0 : 0.0);
+    return (1.0 - kClusterFlatShare) * m_bump.cdf(t) + kClusterFlatShare * flat;
+  }
+
+ private:
+  BSplineBump m_bump;
+  double m_start, m_inv_width, m_mean;
+};
 
 // The leaf slots [begin, end) under every node (depth first: the first child follows its parent,
 // the second is at `offset`).
@@ -193,17 +225,18 @@ void EllipsoidalConnection::build_cluster_choices() {
     if (!(m_cluster_importance[i] > 0.0)) continue;
     const PathLengthRange& r = m_cluster_ranges[i];
     const double inv_span = 1.0 / std::max(r.max - r.min, 1e-300);
-    const BSplineBump bump(m_cluster_tau[i][0], m_cluster_tau[i][1]);
+    const ClusterTauModel model(m_cluster_tau[i][0], m_cluster_tau[i][1]);
     double cdf_lo = -1.0;  // the CDF at the current bin's lower end, carried across bins
     for (int k = m_cluster_state[i].k_first; k <= m_cluster_state[i].k_last; ++k) {
       const double tau0 = std::max(0.0, m_t0 + k * m_dt), tau1 = m_t0 + (k + 1) * m_dt;
       const double lo = std::max(tau0, r.min), hi = std::min(tau1, r.max);
       const double len = std::max(0.0, hi - lo);
-      // The share of its area in the bin: a normal-like bump (core/bspline_bump.h) around the
-      // centroid's path length with its first-order spread, mixed with a uniform density over
-      // the box's range (positive wherever the box reaches). A bin's lower end is the previous
-      // one's upper end (the same expression), so its CDF is carried.
-      const double c_lo = cdf_lo >= 0.0 ? cdf_lo : bump.cdf(lo), c_hi = bump.cdf(hi);
+      // The share of its area in the bin: a normal-like bump (core/bspline_bump.h) and a flat
+      // density around the centroid's path length with its first-order spread
+      // (kClusterFlatShare), mixed with a uniform density over the box's range (positive
+      // wherever the box reaches). A bin's lower end is the previous one's upper end (the same
+      // expression), so its CDF is carried.
+      const double c_lo = cdf_lo >= 0.0 ? cdf_lo : model.cdf(lo), c_hi = model.cdf(hi);
       cdf_lo = c_hi;
       const double share =
           (kClusterUniformShare * len * inv_span + (1.0 - kClusterUniformShare) * (c_hi - c_lo)) *

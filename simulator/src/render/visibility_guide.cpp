@@ -31,21 +31,35 @@ void locate(const std::vector<int>& a, int i, int* k, double* w1) {
   *w1 = std::clamp(double(i - a[*k]) / double(a[*k + 1] - a[*k]), 0.0, 1.0);
 }
 
+// The lattice's stride for n targets within max_rays (capped at kGuideRayCap), 0 for no guide.
+constexpr double kGuideRayCap = 5e7;  // one byte per ray
+int lattice_stride(int nx, int ny, std::size_t n, double max_rays) {
+  if (n == 0 || nx * ny < 1 || !(max_rays > 0)) return 0;
+  max_rays = std::min(max_rays, kGuideRayCap);
+  auto anchors = [&](int stride) {
+    return double(anchor_axis(nx, stride).size()) * double(anchor_axis(ny, stride).size());
+  };
+  int stride = 1;
+  while (stride < std::max(nx, ny) && anchors(stride) * double(n) > max_rays) ++stride;
+  if (anchors(stride) * double(n) > 4 * max_rays) return 0;  // too many triangles for any lattice
+  return stride;
+}
+
 }  // namespace
+
+std::size_t VisibilityGuide::anchors(const SpotGrid& grid, std::size_t targets, double max_rays) {
+  const int stride = lattice_stride(grid.nx, grid.ny, targets, max_rays);
+  if (stride == 0) return 0;
+  return anchor_axis(grid.nx, stride).size() * anchor_axis(grid.ny, stride).size();
+}
 
 VisibilityGuide::VisibilityGuide(const EmbreeScene& rays, const SpotGrid& grid,
                                  const std::vector<Vec3>& centroids,
                                  const std::vector<double>& diameters, double max_rays) {
   const std::size_t n = centroids.size();
   const int nx = grid.nx, ny = grid.ny;
-  if (n == 0 || nx * ny < 1 || !(max_rays > 0)) return;
-  max_rays = std::min(max_rays, 5e7);
-  auto anchors = [&](int stride) {
-    return double(anchor_axis(nx, stride).size()) * double(anchor_axis(ny, stride).size());
-  };
-  int stride = 1;
-  while (stride < std::max(nx, ny) && anchors(stride) * double(n) > max_rays) ++stride;
-  if (anchors(stride) * double(n) > 4 * max_rays) return;  // too many triangles for any lattice
+  const int stride = lattice_stride(nx, ny, n, max_rays);
+  if (stride == 0) return;
   const std::vector<int> ax = anchor_axis(nx, stride), ay = anchor_axis(ny, stride);
   const std::size_t na = ax.size() * ay.size();
   m_triangles = n;

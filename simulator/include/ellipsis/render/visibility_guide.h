@@ -58,6 +58,9 @@ class VisibilityGuide {
 
   bool empty() const { return m_bits.empty(); }
   int stride() const { return m_stride; }
+  // The anchors a guide of `targets` triangles on `grid` with max_rays gets (the constructor's
+  // lattice), without tracing: 0 where it would be no guide.
+  static std::size_t anchors(const SpotGrid& grid, std::size_t targets, double max_rays);
   // In [kFloor, 1]: the interpolated visibility of triangle `triangle` from spot `point`, at
   // least kNearVisible where an anchor of the spot's 4 x 4 block sees it.
   double weight(std::size_t point, std::uint32_t triangle) const {
