@@ -138,14 +138,15 @@ TEST(Ellipsoidal, AgreesWithPathtraceOnTheBunny) {
 }
 
 // The bunny's surface in 16x its triangles (midpoint subdivision, tessellation 2: 58,784, above
-// render.cluster_above, so the two-level choice) has the same transient as the 3674-triangle
+// render.cluster_above 32768, so the two-level choice) has the same transient as the 3674-triangle
 // bunny (the one-level choice): two independent estimators of one integral. The fine one gets
 // 32 seeds: its late bins are skewed (a few samples at twice the median), and 12 seeds
 // underestimated such a bin's standard error (z = 5.4 where 80 seeds give 0.9).
 TEST(Ellipsoidal, SubdividedMeshKeepsTheMean) {
   const RenderConfig coarse =
       parse(low_res_bunny(2, "method: ellipsoidal, samples: 16"), ELLIPSIS_SOURCE_DIR);
-  std::string fine_text = low_res_bunny(2, "method: ellipsoidal, samples: 16");
+  std::string fine_text =
+      low_res_bunny(2, "method: ellipsoidal, samples: 16, cluster_above: 32768");
   fine_text.replace(fine_text.find("scale: 0.052"), 12, "scale: 0.052, tessellation: 2");
   const RenderConfig fine = parse(fine_text, ELLIPSIS_SOURCE_DIR);
   ASSERT_EQ(fine.objects.at(0).tessellation, 2);

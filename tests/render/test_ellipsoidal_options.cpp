@@ -21,7 +21,7 @@ TEST(EllipsoidalOptions, SamplingKeys) {
   const RenderConfig d = parse("");
   EXPECT_EQ(ellipsoidal_options(d).allocation, EllipsoidalOptions::Allocation::Deviation);
   EXPECT_EQ(ellipsoidal_options(d).guide_rays, 1500000);
-  EXPECT_EQ(ellipsoidal_options(d).cluster_above, 32768);
+  EXPECT_EQ(ellipsoidal_options(d).cluster_above, 65536);
   EXPECT_EQ(ellipsoidal_options(parse("render: {cluster_above: 0}\n")).cluster_above, 0);
   EXPECT_EQ(
       ellipsoidal_options(parse(to_yaml(parse("render: {cluster_above: 5}\n")))).cluster_above, 5);

@@ -8,8 +8,13 @@ constexpr const char* kEstimator = "ellipsoidal";  // its name in the estimator 
 constexpr long long kDefaultGuideRays = 1500000;
 constexpr long long kMaxGuideRays = 1LL << 40;
 // Between the bunny (3674 triangles: a pass's ~160 samples per scan point open most of its ~230
-// clusters) and large_mesh (327680); 2^15.
-constexpr long long kDefaultClusterAbove = 32768;
+// clusters) and large_mesh (327680); 2^16. Clusters of 16 triangles of a mesh that size are
+// large against a bin: the bunny in 58,784 triangles (16x16 scan, 4 samples, sampler revision
+// 21) gives 1.32 % in 0.41 s with one level and 5.52 % in 0.22 s (16 samples: 2.35 % in 0.51 s)
+// with clusters; in 235,136 triangles clusters win (3.54 % in 0.40 s, 1.65 % in 0.97 s, against
+// one level's 2.55 % in 1.42 s), and so from here on the guide per triangle also thins out
+// (1.5e6 rays give 65,536 triangles ~23 anchors, 235,136 ~6). 2^15 before.
+constexpr long long kDefaultClusterAbove = 65536;
 constexpr long long kMaxTriangles = 1LL << 40;
 // render.allocation's values, in the order of EllipsoidalOptions::Allocation.
 constexpr const char* kAllocationNames[] = {"deviation", "proportional", "uniform"};
@@ -36,7 +41,7 @@ EllipsoidalOptions parse_ellipsoidal_options(const ConfigNode& render) {
   o.pair_allocation = render.get_bool("pair_allocation", true);
   // guide_rays (default 1.5e6, 0 = off): budget of the visibility guide.
   o.guide_rays = render.get_int("guide_rays", kDefaultGuideRays, 0, kMaxGuideRays);
-  // cluster_above (default 32768): triangle count above which the two-level choice is used.
+  // cluster_above (default 65536): triangle count above which the two-level choice is used.
   o.cluster_above = render.get_int("cluster_above", kDefaultClusterAbove, 0, kMaxTriangles);
   return o;
 }

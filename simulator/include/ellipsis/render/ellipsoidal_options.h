@@ -34,7 +34,7 @@ struct EllipsoidalOptions final : EstimatorOptions {
   // set up only the clusters their samples pick (render/ellipsoidal_connection.h); 0: always.
   // Below it every scan point sets up every triangle it can reach, the better choice while
   // a pass's samples would open most clusters anyway.
-  long long cluster_above = 32768;
+  long long cluster_above = 65536;
 
   void write(YamlWriter& w) const override;
 };
