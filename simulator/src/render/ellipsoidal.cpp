@@ -100,6 +100,7 @@ constexpr double kConeShare = 0.1;
 // one pair in kPairProbeShare, between kMinPairProbes and kMaxPairProbes, spread over the
 // capture (64 on a 64 x 64 scan: 1.6 % of a pass's setups).
 constexpr double kPairShareMin = 0.25, kPairShareMax = 4.0;
+constexpr std::size_t kPairProbeShare = 16, kMinPairProbes = 8, kMaxPairProbes = 64;
 
 // A clustered mesh's guide per triangle is built only where render.guide_rays gives it at least
 // this many anchors (a 4 x 4 lattice), or every spot of a smaller grid. Below, it says next to
@@ -114,7 +115,6 @@ constexpr double kPairShareMin = 0.25, kPairShareMax = 4.0;
 // one: cluster weights there made some visible triangles' picks 5x too rare.
 constexpr std::size_t kMinGuideAnchors = 16;
 constexpr double kClusterGuideRays = 3.5;
-constexpr std::size_t kPairProbeShare = 16, kMinPairProbes = 8, kMaxPairProbes = 64;
 
 // Latin-hypercube pairing of a bin's arc numbers, up to this many samples per bin (beyond,
 // plain uniform numbers, so the per-thread memory stays bounded).

@@ -26,7 +26,7 @@ constexpr double kClusterUniformShare = 0.02;
 // pick weights, would give 1.24 %: the cluster choice is then the one-level choice, at the cost
 // of setting up every triangle.)
 constexpr double kClusterFlatShare = 0.5;
-const double kSqrt3 = std::sqrt(3.0);
+constexpr double kSqrt3 = 1.7320508075688772;  // sqrt(3): a uniform of spread sigma
 
 // The cluster's modelled distribution of path length (without the box's uniform share).
 class ClusterTauModel {
