@@ -141,18 +141,22 @@ TEST(PassSchedule, BlockSamplesOfPartialPassesAndTheFloor) {
   EXPECT_EQ(f.min_samples(), 1);
 }
 
+// A unit of known cost: a busy wait of `seconds` (wall clock, so that a preempted unit still
+// ends on time unless it is descheduled past its end).
+void spin(double seconds) {
+  using Clock = std::chrono::steady_clock;
+  const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(seconds));
+  while (Clock::now() < end) {
+  }
+}
+
 // run_passes on units whose cost is known (a busy wait of 2 ms + 0.1 ms per sample per block,
 // 16 blocks, 1 thread): the fitted segments use most of a 0.6 s budget in one pass, end within
 // one unit of it, and give every block the samples of its segments.
 TEST(PassSchedule, FittedPassesFillTheBudget) {
   using Clock = std::chrono::steady_clock;
   const std::size_t blocks = kSegments;
-  auto spin = [](double seconds) {
-    const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                        std::chrono::duration<double>(seconds));
-    while (Clock::now() < end) {
-    }
-  };
   const double setup = 2e-3, per = 1e-4;
   std::vector<long long> got(blocks, 0);
   ThreadLimit one(1);
@@ -240,14 +244,7 @@ TEST(PassSchedule, FittedPassesFillTheBudget) {
 // at one sample, then up to 4 to catch up.) Compared with a true pilot's render rather than with
 // fixed counts, so that a loaded machine, which lengthens both, does not fail it.
 TEST(PassSchedule, LongOneSampleTimingDoesNotHoldThePlanAtOne) {
-  using Clock = std::chrono::steady_clock;
   const std::size_t blocks = kSegments;
-  const auto spin = [](double seconds) {
-    const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                        std::chrono::duration<double>(seconds));
-    while (Clock::now() < end) {
-    }
-  };
   const double setup = 30e-3, per = 10e-3;
   ThreadLimit one(1);
   PassLimits limits;

@@ -151,12 +151,26 @@ long long nearest_units(const UnitCost& cost, std::size_t units, double seconds_
   return whole_samples(std::floor(fitted_samples(cost, units, seconds_left) + 0.5));
 }
 
+namespace {
+
+// The per-sample seconds of a whole pass from the pilot's timings (t1 at 1 sample, ts at s > 1):
+// their difference over the samples between them, or the floor kMinPerSampleShare x ts's mean
+// where that is larger (*measured false: the timings then measured no slope).
+double pilot_slope(double t1, double ts, long long s, bool* measured) {
+  const double k = double(std::max(s, 2ll));
+  const double difference = (ts - t1) / (k - 1.0);
+  const double floor = kMinPerSampleShare * std::max(ts, 1e-12) / k;
+  *measured = difference > floor;
+  return std::max(difference, floor);
+}
+
+}  // namespace
+
 UnitCost pilot_cost(double t1, double ts, long long s, std::size_t blocks) {
   const double n = double(std::max<std::size_t>(blocks, 1));
-  const double k = double(std::max(s, 2ll));
+  bool measured = false;
   UnitCost c;
-  const double mean = std::max(ts, 1e-12) / k;
-  c.per_sample = std::max((ts - t1) / (k - 1.0), kMinPerSampleShare * mean) / n;
+  c.per_sample = pilot_slope(t1, ts, s, &measured) / n;
   c.setup = std::max(0.0, t1 / n - c.per_sample);
   return c;
 }
@@ -189,8 +203,9 @@ UnitCost run_pilot(const std::function<double(long long)>& probe, std::size_t bl
     const double ts = timing(s);
     const UnitCost cost = pilot_cost(t1, ts, s, blocks);
     const double last = seconds_since(ts_start) / double(kPilotRuns);
-    const double k = double(s);
-    *slope = (ts - t1) / (k - 1.0) > kMinPerSampleShare * ts / k ? cost.per_sample : 0.0;
+    bool measured = false;
+    pilot_slope(t1, ts, s, &measured);
+    *slope = measured ? cost.per_sample : 0.0;
     const long long plan = fit_units(cost, blocks, budget - seconds_since(t0));
     if (plan < 8 * s || s >= kSampleCeiling / 8 ||
         seconds_since(t0) + double(kPilotRuns) * 8.0 * last > kPilotShare * budget)
