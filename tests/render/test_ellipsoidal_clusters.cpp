@@ -10,6 +10,7 @@
 #include "ellipsis/geometry/bvh.h"
 #include "ellipsis/render/ellipsoidal_connection.h"
 #include "ellipsis/render/renderer.h"
+#include "ellipsis/render/visibility_guide.h"
 #include "ellipsis/scene/closed_solids.h"
 #include "ellipsis/scene/scene.h"
 #include "render/transient_stats.h"
@@ -128,6 +129,9 @@ TEST(EllipsoidalClusters, AgreeWithTheOneLevelChoicePerBin) {
   const RenderConfig by_cluster =
       parse(sphere_scene(5, "samples: 16, cluster_above: 0, guide_rays: 20000"));
   const RenderConfig one = parse(sphere_scene(5, "samples: 16, cluster_above: 1000000000"));
+  SpotGrid two_by_two;
+  two_by_two.nx = two_by_two.ny = 2;
+  ASSERT_EQ(VisibilityGuide::anchors(two_by_two, 20480, 20000), 0u);  // so: the clusters' weights
   for (int point : {0, 3}) {
     const test::BinStats a = replicate(two, 40, point), b = replicate(one, 40, point);
     expect_same_mean(a, b, "point " + std::to_string(point));
