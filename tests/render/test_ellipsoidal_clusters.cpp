@@ -77,7 +77,32 @@ TEST(EllipsoidalClusters, CutCoversEveryTriangleOnceWithItsAreaMoments) {
         const Vec3 n = bvh.slot_triangle(s).normal();
         sum += mesh.area[bvh.order()[s]] * n.dot(a) * n.dot(b);
       }
-      EXPECT_NEAR(a.dot(cl.normal_moment * b), sum, 1e-12 * cl.area);
+      EXPECT_NEAR(a.dot(cl.normal_moment.cast<double>() * b), sum, 1e-6 * cl.area);  // floats
+    }
+    // The cosine-weighted offset of the path length's mean against the sum it approximates,
+    // sum area (n.a)(n.b) grad.(g - centroid) / sum area (n.a)(n.b) over its triangles (centroids
+    // g): the first-order form plus the term it drops, sum area (n.a - normal.a)(n.b - normal.b)
+    // grad.(g - centroid) / the same sum, is that sum exactly (up to the moments' floats).
+    for (int k = 0; k < 4; ++k) {
+      const Vec3 a =
+          (cl.normal + 0.6 * Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5)).normalized();
+      const Vec3 b =
+          (cl.normal + 0.6 * Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5)).normalized();
+      const Vec3 grad = a + b;
+      double num = 0.0, dropped = 0.0, reach = 0.0;
+      for (std::uint32_t s = cl.slot_begin; s < cl.slot_end; ++s) {
+        const Triangle& t = bvh.slot_triangle(s);
+        const Vec3 n = t.normal(), d = t.centroid() - cl.centroid, dn = n - cl.normal;
+        const double at = mesh.area[bvh.order()[s]];
+        num += at * n.dot(a) * n.dot(b) * grad.dot(d);
+        dropped += at * dn.dot(a) * dn.dot(b) * grad.dot(d);
+        reach = std::max(reach, d.norm());
+      }
+      const double weight = a.dot(cl.normal_moment.cast<double>() * b);
+      ASSERT_GT(weight, 0.0);
+      const double offset = cl.cosine_weighted_offset(grad, a, b);
+      EXPECT_NEAR(offset + dropped / weight, num / weight, 1e-6 * grad.norm() * reach);
+      EXPECT_LE(std::abs(dropped), 0.1 * std::abs(num));  // the first order is most of it
     }
   }
   EXPECT_EQ(next, bvh.size());
@@ -92,6 +117,9 @@ TEST(EllipsoidalClusters, CutCoversEveryTriangleOnceWithItsAreaMoments) {
     ASSERT_EQ(qm.clusters.size(), 1u);
     EXPECT_NEAR(std::abs(qm.clusters[0].normal.z()), 1.0, 1e-12);
     EXPECT_NEAR(qm.clusters[0].cone_cos, 1.0, 1e-12);
+    // One normal: the cosines' product is the same everywhere, so the mean does not move.
+    const Vec3 a = Vec3(0.3, -0.2, 1.0).normalized(), b = Vec3(-0.4, 0.1, 1.0).normalized();
+    EXPECT_NEAR(qm.clusters[0].cosine_weighted_offset(a + b, a, b), 0.0, 1e-7);
   }
   // Centroid and covariance of one cluster's area against area-uniform random points.
   const ConnectionMesh::Cluster& cl = mesh.clusters[mesh.clusters.size() / 2];
@@ -114,7 +142,7 @@ TEST(EllipsoidalClusters, CutCoversEveryTriangleOnceWithItsAreaMoments) {
   const double scale = cl.spread.trace();
   ASSERT_GT(scale, 0.0);
   EXPECT_LT((mean - cl.centroid).norm(), 0.01 * std::sqrt(scale));
-  EXPECT_LT((second - cl.spread).norm(), 0.01 * scale);  // ~1/sqrt(n) of it
+  EXPECT_LT((second - cl.spread.cast<double>()).norm(), 0.01 * scale);  // ~1/sqrt(n) of it
 }
 
 // The two-level choice only moves the samples: per bin, the same mean as the one-level choice

@@ -277,7 +277,8 @@ class EllipsoidalEstimator final : public Estimator {
         return a * r.cone_cos + std::sqrt(1.0 - a * a) * r.cone_sin;
       };
       const auto cosines = [&r, &facing](const Vec3& dl, double il, const Vec3& ds, double is) {
-        const double mean = std::abs(dl.dot(r.normal_moment * ds)) * il * is / r.area;
+        const double mean =
+            std::abs(dl.dot(r.normal_moment.cast<double>() * ds)) * il * is / r.area;
         return std::max(mean, kConeShare * facing(dl, il) * facing(ds, is));
       };
       return TriangleImportance{r.area * proxy(r.centroid, r.albedo, l, s, cosines) * ws * wl, true,
@@ -550,7 +551,7 @@ class EllipsoidalEstimator final : public Estimator {
     Vec3 centroid;
     Vec3 normal;                    // the cluster's normal cone: its axis,
     double cone_cos, cone_sin;      // the cosine and sine of its half-angle
-    Eigen::Matrix3d normal_moment;  // sum of area x n n^T
+    Eigen::Matrix3f normal_moment;  // sum of area x n n^T
     double albedo;                  // the representative's
     double area;                    // the cluster's
   };

@@ -57,18 +57,38 @@ struct ConnectionMesh {
   struct Cluster {
     std::uint32_t slot_begin = 0, slot_end = 0;  // its triangles: these BVH leaf slots
     Box3 box;
-    double area = 0;                                   // total area of its triangles
-    std::uint32_t representative = 0;                  // original id of its largest triangle
-    Vec3 centroid = Vec3::Zero();                      // of its area
-    Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();  // covariance of its area about centroid
+    double area = 0;                   // total area of its triangles
+    std::uint32_t representative = 0;  // original id of its largest triangle
+    Vec3 centroid = Vec3::Zero();      // of its area
+    // Its moments in single precision (models only, never a bound): a scan point's setup reads
+    // every cluster, and on the 940,544-triangle bunny (16x16 scan, 4 samples) these three in
+    // double made the render 1.10 s against 0.94 s.
+    Eigen::Matrix3f spread = Eigen::Matrix3f::Zero();  // covariance of its area about centroid
     // The cone of its triangles' normals: the unit axis (their area-weighted mean) and the cosine
     // and sine of the half-angle holding every normal (cone_cos = -1: all directions).
     Vec3 normal = Vec3::UnitZ();
     double cone_cos = 1, cone_sin = 0;
     // sum over its triangles of area x n n^T: for unit directions a, b, a^T moment b is the
-    // area-weighted sum of the cosines' product (n.a)(n.b), exactly where no term is negative.
-    Eigen::Matrix3d normal_moment = Eigen::Matrix3d::Zero();
+    // area-weighted sum of the cosines' product (n.a)(n.b) (where no term is negative).
+    Eigen::Matrix3f normal_moment = Eigen::Matrix3f::Zero();
+    // sum over its triangles of area x (g - centroid) n^T, g the triangle's centroid: how its
+    // normals turn across it (cosine_weighted_offset).
+    Eigen::Matrix3f offset_normal = Eigen::Matrix3f::Zero();
     std::int8_t side = 0;  // its triangles' common slot_side (0: mixed, or not a solid's)
+
+    // The mean of grad . (x - centroid) over its area weighted by (n.a)(n.b): the first-order
+    // offset of the path length's mean from the centroid's where the importance weights the
+    // area by the cosines' product (grad the path length's gradient at the centroid, a and b
+    // the unit directions to the foci). With n = normal + dn, n n^T = normal normal^T +
+    // normal dn^T + dn normal^T + O(dn^2), and sum area (g - centroid) = 0, so the weighted sum
+    // is (normal.a) grad^T offset_normal b + (normal.b) grad^T offset_normal a to first order in
+    // the normals' spread. 0 where the weights' sum a^T normal_moment b is not positive.
+    double cosine_weighted_offset(const Vec3& grad, const Vec3& a, const Vec3& b) const {
+      const double weight = a.dot(normal_moment.cast<double>() * b);
+      if (!(weight > 0.0)) return 0.0;
+      const Vec3 w = offset_normal.cast<double>().transpose() * grad;
+      return (normal.dot(a) * w.dot(b) + normal.dot(b) * w.dot(a)) / weight;
+    }
   };
   // solid_side: per original id, +1 / -1 where the triangle bounds a closed solid with its
   // normal pointing out of / into it, 0 elsewhere (scene/closed_solids.h); empty: all 0.
