@@ -12,12 +12,8 @@ namespace ellipsis {
 namespace {
 
 // Uniform share of a cluster's modelled path-length density (over its box's range): keeps every
-// bin the box reaches choosable whatever the bump model says. With the model's mean at the
-// cosine-weighted offset, on the 940,544-triangle bunny (16x16 scan, seeds 1-6 at 4 samples,
-// 1-3 at 16): 0.04 2.47 %; 0.02 2.28 % and 1.09 %; 0.01 2.23 % and 1.05 %; 0.005 2.22 % and
-// 1.04 %; the 99.9th-percentile bin error at 16 samples the same at 0.01 as at 0.02 (0.24-0.28
-// against 0.23-0.27), so 0.01, not lower (the floor bounds a bin's largest weights).
-constexpr double kClusterUniformShare = 0.01;
+// bin the box reaches choosable whatever the bump model says.
+constexpr double kClusterUniformShare = 0.02;
 // The rest of the model: the bump (core/bspline_bump.h) mixed with a flat density of the same
 // mean and spread (uniform over mean +- sqrt(3) sigma), this much of it. A patch a few
 // millimetres across is nearly planar, and a planar patch's area over path length is flat-topped
