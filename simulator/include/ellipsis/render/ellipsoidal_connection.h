@@ -62,7 +62,7 @@ struct ConnectionMesh {
     Vec3 centroid = Vec3::Zero();      // of its area
     // Its moments in single precision (models only, never a bound): a scan point's setup reads
     // every cluster, and on the 940,544-triangle bunny (16x16 scan, 4 samples) these three in
-    // double made the render 1.10 s against 0.95 s.
+    // double made the render 1.11-1.14 s against 0.94-0.95 s (two runs of 6).
     Eigen::Matrix3f spread = Eigen::Matrix3f::Zero();  // covariance of its area about centroid
     // The cone of its triangles' normals: the unit axis (their area-weighted mean) and the cosine
     // and sine of the half-angle holding every normal (cone_cos = -1: all directions).
