@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "ellipsis/geometry/closest_point.h"
 #include "geometry_test_util.h"
 
 namespace ellipsis {
@@ -188,6 +189,44 @@ TEST(Section, MeasureIntegralMatchesQuadrature) {
     }
     ASSERT_NEAR(sec.measure_integral(arc.start, arc.start + arc.length), q, 1e-12 * (q + sec.g));
   }
+}
+
+// The sphere's setup from the triangle's own frame (sphere_section_frame: the plane, the in-plane
+// axes and the edges' clipping angles, made once per scene) against the spheroid's code path,
+// which makes its frame from the vertices' offsets to the centre: foci 1e-9 apart give the same
+// section to ~1e-9, so the area rate and the arcs' length agree to a small tolerance whatever
+// the frame. Slivers and triangles far from the centre included. A frame whose edge normals or
+// angles were wrong (an edge's inside flipped, an angle off by its sign) fails it.
+TEST(Section, SphereFrameSetupAgreesWithTheNearlyConfocalSpheroid) {
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int compared = 0;
+  for (int i = 0; i < 3000; ++i) {
+    Config c = random_config(rng, true);
+    if (i % 3 == 1)
+      c.tri.p2 = c.tri.p0 + (c.tri.p1 - c.tri.p0) * u(rng) + 1e-4 * test::random_in_cube(rng, 1.0);
+    if (i % 3 == 2) {  // far from the centre
+      const Vec3 shift = 20.0 * test::random_in_cube(rng, 1.0);
+      c.tri = {c.tri.p0 + shift, c.tri.p1 + shift, c.tri.p2 + shift};
+    }
+    const PathLengthRange r = sphere_path_length_range(c.foci.f1, c.tri);
+    c.tau = r.min + (r.max - r.min) * (0.02 + 0.96 * u(rng));
+    const SectionSetup sphere =
+        prepare_sphere_section(c.foci, c.tri, sphere_section_frame(c.tri), r);
+    ASSERT_TRUE(sphere.sphere || sphere.degenerate);
+    const Vec3 d = test::random_in_cube(rng, 1.0).normalized();
+    const Foci near(c.foci.f1 - 0.5e-9 * d, c.foci.f1 + 0.5e-9 * d);
+    EllipseSection a, b;
+    const bool ha = compute_section(sphere, c.tau, &a);
+    const bool hb = compute_section(near, c.tri, c.tau, &b);
+    if (!ha || !hb) continue;
+    ++compared;
+    const double scale = sphere.area / (r.max - r.min);  // the mean area rate
+    ASSERT_NEAR(a.area_rate(), b.area_rate(), 1e-5 * scale) << i;
+    ASSERT_NEAR(a.arc_length(), b.arc_length(), 1e-5 * (a.arc_length() + b.arc_length()) + 1e-12)
+        << i;
+  }
+  EXPECT_GT(compared, 2500);
 }
 
 }  // namespace

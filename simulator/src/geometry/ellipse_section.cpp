@@ -11,28 +11,10 @@
 
 namespace ellipsis {
 
-SectionSetup prepare_section(const Foci& foci, const Triangle& tri) {
-  SectionSetup s;
-  // The exact range, and the same as excess path length from the cancellation-free
-  // Foci::excess: at the vertices for the max (L is convex), at the candidate minimisers for
-  // the min. The confocal sphere (h = 0) has a closed-form range (closest point on the
-  // triangle), and there the excess is L itself.
-  const Vec3 cr = tri.accurate_cross();
-  double emin, emax;
-  if (foci.h == 0.0) {
-    s.range = sphere_path_length_range(foci.f1, tri);
-    emin = s.range.min;
-    emax = s.range.max;
-  } else {
-    Vec3 m[5];
-    const int count = path_length_minimisers(foci.f1, foci.f2, tri, cr, m);
-    emax = std::max({foci.excess(tri.p0), foci.excess(tri.p1), foci.excess(tri.p2)});
-    emin = emax;
-    for (int i = 0; i < count; ++i) emin = std::min(emin, foci.excess(m[i]));
-    // L = 2h + excess: one rounding, and at least as accurate as summing the two distances.
-    s.range.min = 2.0 * foci.h + emin;
-    s.range.max = 2.0 * foci.h + emax;
-  }
+namespace {
+
+// The excess window of a setup (SectionSetup::excess_min, excess_max) from its excess range.
+void set_excess_window(const Foci& foci, double emin, double emax, SectionSetup* s) {
   // The excess window is widened by kRangeMargin ulp of the configuration's scale; that is
   // what makes the early rejection in compute_section safe. The section is computed in a
   // frame (plane normal, offsets, edge lines) that is the exact configuration moved by a few
@@ -41,22 +23,120 @@ SectionSetup prepare_section(const Foci& foci, const Triangle& tri) {
   // this margin). Outside the frame's own range compute_section finds no arcs by itself, so
   // the wider window costs nothing but a few calls.
   const double margin =
-      kRangeMargin * std::numeric_limits<double>::epsilon() * (s.range.max + foci.centre.norm());
-  s.excess_min = std::max(0.0, emin - margin);
-  s.excess_max = emax + margin;
+      kRangeMargin * std::numeric_limits<double>::epsilon() * (s->range.max + foci.centre.norm());
+  s->excess_min = std::max(0.0, emin - margin);
+  s->excess_max = emax + margin;
+}
+
+// Numerically degenerate: an area below 1e-13 of the squared diameter is below the rounding of
+// the edge vectors themselves (its plane is undetermined), so the triangle is a segment.
+bool degenerate_cross(double cn, double diam) {
+  return !(cn > 1e-13 * diam * diam) || !std::isfinite(cn);
+}
+
+}  // namespace
+
+SphereSectionFrame sphere_section_frame(const Triangle& tri) {
+  SphereSectionFrame f;
+  const Vec3 cr = tri.accurate_cross();
+  const double cn = cr.norm();
+  f.area = 0.5 * cn;
+  if (degenerate_cross(cn, tri.diameter())) return f;
+  f.n = cr / cn;
+  // The longest edge's direction (well conditioned for any triangle).
+  Vec3 e = tri.p1 - tri.p0;
+  if ((tri.p2 - tri.p1).squaredNorm() > e.squaredNorm()) e = tri.p2 - tri.p1;
+  if ((tri.p0 - tri.p2).squaredNorm() > e.squaredNorm()) e = tri.p0 - tri.p2;
+  e -= e.dot(f.n) * f.n;
+  f.a1 = e.normalized();
+  f.a2 = f.n.cross(f.a1);
+  // The edges in the frame (differences of the vertices' coordinates, whatever the origin).
+  const Vec3* p[3] = {&tri.p0, &tri.p1, &tri.p2};
+  double d[3][2];
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 v = *p[(i + 1) % 3] - *p[i];
+    d[i][0] = v.dot(f.a1);
+    d[i][1] = v.dot(f.a2);
+  }
+  // Counter-clockwise by construction (a1 x a2 = n); recomputed from the projected edges so
+  // that rounding on slivers can never flip the half-planes.
+  const double orient = d[0][0] * (-d[2][1]) - d[0][1] * (-d[2][0]);
+  const double sign = orient < 0.0 ? -1.0 : 1.0;
+  for (int i = 0; i < 3; ++i) {
+    const double len = std::sqrt(d[i][0] * d[i][0] + d[i][1] * d[i][1]);
+    if (len > 0.0) {
+      f.en[i][0] = -sign * d[i][1] / len;
+      f.en[i][1] = sign * d[i][0] / len;
+    }
+    f.en_norm[i] = std::sqrt(f.en[i][0] * f.en[i][0] + f.en[i][1] * f.en[i][1]);
+    f.alpha[i] = std::atan2(f.en[i][1], f.en[i][0]);
+  }
+  f.degenerate = false;
+  return f;
+}
+
+SectionSetup prepare_sphere_section(const Foci& foci, const Triangle& tri,
+                                    const SphereSectionFrame& frame, const PathLengthRange& range) {
+  SectionSetup s;
+  // The confocal sphere's excess is the path length itself.
+  s.range = range;
+  set_excess_window(foci, range.min, range.max, &s);
+  s.area = frame.area;
+  if (frame.degenerate) return s;
+  s.n = frame.n;
+  s.a1 = frame.a1;
+  s.a2 = frame.a2;
+  s.h = 0.0;
+  s.dn = s.n.dot(tri.p0 - foci.centre);
+  s.o = foci.centre + s.dn * s.n;
+  const Vec3* p[3] = {&tri.p0, &tri.p1, &tri.p2};
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 r = (*p[i] - foci.centre) - s.dn * s.n;  // relative to the centre: well scaled
+    s.y[i][0] = r.dot(s.a1);
+    s.y[i][1] = r.dot(s.a2);
+  }
+  for (int i = 0; i < 3; ++i) {
+    s.en[i][0] = frame.en[i][0];
+    s.en[i][1] = frame.en[i][1];
+    s.ec[i] = s.en[i][0] * s.y[i][0] + s.en[i][1] * s.y[i][1];
+    s.alpha[i] = frame.alpha[i];
+    s.en_norm[i] = frame.en_norm[i];
+  }
+  s.sphere = true;
+  s.degenerate = false;
+  return s;
+}
+
+SectionSetup prepare_section(const Foci& foci, const Triangle& tri) {
+  if (foci.h == 0.0)
+    return prepare_sphere_section(foci, tri, sphere_section_frame(tri),
+                                  sphere_path_length_range(foci.f1, tri));
+  SectionSetup s;
+  // The exact range, and the same as excess path length from the cancellation-free
+  // Foci::excess: at the vertices for the max (L is convex), at the candidate minimisers for
+  // the min. The confocal sphere (h = 0) has a closed-form range (closest point on the
+  // triangle), and there the excess is L itself.
+  // The spheroid (h > 0): the exact range from the path length's candidate minimisers and the
+  // vertices, as excess path length from the cancellation-free Foci::excess.
+  const Vec3 cr = tri.accurate_cross();
+  Vec3 m[5];
+  const int count = path_length_minimisers(foci.f1, foci.f2, tri, cr, m);
+  const double emax = std::max({foci.excess(tri.p0), foci.excess(tri.p1), foci.excess(tri.p2)});
+  double emin = emax;
+  for (int i = 0; i < count; ++i) emin = std::min(emin, foci.excess(m[i]));
+  // L = 2h + excess: one rounding, and at least as accurate as summing the two distances.
+  s.range.min = 2.0 * foci.h + emin;
+  s.range.max = 2.0 * foci.h + emax;
+  set_excess_window(foci, emin, emax, &s);
   const double cn = cr.norm();
   s.area = 0.5 * cn;
-  // Numerically degenerate: an area below 1e-13 of the squared diameter is below the rounding of
-  // the edge vectors themselves (its plane is undetermined), so the triangle is a segment.
-  const double diam = tri.diameter();
-  if (!(cn > 1e-13 * diam * diam) || !std::isfinite(cn)) return s;
+  if (degenerate_cross(cn, tri.diameter())) return s;
   s.n = cr / cn;
   s.h = foci.h;
 
-  double un = 0.0, vn = 0.0;
+  double un = foci.axis.dot(s.n), vn = 0.0;
   Vec3 a1 = Vec3::Zero();
-  if (foci.h > 0.0) {
-    un = foci.axis.dot(s.n);
+  {
     Vec3 v = foci.axis - un * s.n;
     v -= v.dot(s.n) * s.n;  // second pass: v carries rounding of size eps along n, which
                             // normalisation would amplify by 1 / |v| (nearly normal axes)
@@ -109,13 +189,6 @@ SectionSetup prepare_section(const Foci& foci, const Triangle& tri) {
       s.en[i][1] = sign * dx / len;
     }
     s.ec[i] = s.en[i][0] * y[i][0] + s.en[i][1] * y[i][1];
-  }
-  s.sphere = foci.h == 0.0;
-  if (s.sphere) {
-    for (int i = 0; i < 3; ++i) {
-      s.en_norm[i] = std::sqrt(s.en[i][0] * s.en[i][0] + s.en[i][1] * s.en[i][1]);
-      s.alpha[i] = std::atan2(s.en[i][1], s.en[i][0]);
-    }
   }
   s.degenerate = false;
   return s;

@@ -99,6 +99,11 @@ ConnectionMesh::ConnectionMesh(const PathLengthBvh& b, const std::vector<std::in
     slot_edge_length2.push_back(
         {(t.p1 - t.p0).squaredNorm(), (t.p2 - t.p1).squaredNorm(), (t.p0 - t.p2).squaredNorm()});
   }
+  if (n <= kSphereFrameTriangles) {
+    slot_sphere_frame.reserve(n);
+    for (std::size_t s = 0; s < n; ++s)
+      slot_sphere_frame.push_back(sphere_section_frame(bvh.slot_triangle(std::uint32_t(s))));
+  }
   slot_side.assign(n, 0);
   if (!solid_side.empty())
     for (std::size_t s = 0; s < n; ++s) slot_side[s] = solid_side.at(bvh.order()[s]);
@@ -120,11 +125,15 @@ ConnectionMesh::ConnectionMesh(const PathLengthBvh& b, const std::vector<std::in
   r0 = g1 > g0 ? 1.0 / (w * (g1 - g0)) : 0.0;
   r1 = g2 > g1 ? 1.0 / (w * (g2 - g1)) : 0.0;
 }
+// Both pieces computed and one selected, without branches: build_bins evaluates it at every bin
+// end of every candidate triangle, where which piece applies changes once per triangle and the
+// branches were mispredicted there (the same values as choosing first).
 [[gnu::always_inline]] inline double EllipsoidalConnection::Tent::cdf(double t) const {
-  if (t <= g0) return 0.0;
-  if (t >= g2) return 1.0;
-  if (t < g1) return (t - g0) * (t - g0) * r0;
-  return 1.0 - (g2 - t) * (g2 - t) * r1;
+  const double a = t - g0, b = g2 - t;
+  const double rise = a * a * r0, fall = 1.0 - b * b * r1;
+  double c = t < g1 ? rise : fall;
+  c = t <= g0 ? 0.0 : c;
+  return t >= g2 ? 1.0 : c;
 }
 double EllipsoidalConnection::Tent::pdf(double t) const {
   if (t < g0 || t > g2) return 0.0;
@@ -412,7 +421,15 @@ const SectionSetup& EllipsoidalConnection::setup_of(std::size_t i) {
   TriangleState& ts = m_tri[i];
   if (ts.setup < 0) {
     ts.setup = std::int32_t(m_setups.size());
-    m_setups.push_back(prepare_section(m_foci, m_mesh.bvh.slot_triangle(m_slots[i])));
+    const std::uint32_t slot = m_slots[i];
+    const Triangle& tri = m_mesh.bvh.slot_triangle(slot);
+    // On a sphere the triangle's frame is the scene's and its exact range the query's (the same
+    // sphere_path_length_range, bit for bit): the setup is the centre's offsets alone.
+    if (m_foci.h == 0.0 && !m_mesh.slot_sphere_frame.empty())
+      m_setups.push_back(
+          prepare_sphere_section(m_foci, tri, m_mesh.slot_sphere_frame[slot], m_ranges[i]));
+    else
+      m_setups.push_back(prepare_section(m_foci, tri));
   }
   return m_setups[std::size_t(ts.setup)];
 }
@@ -452,10 +469,19 @@ bool EllipsoidalConnection::sample(int k, double u, double u_arc, ConnectionSamp
 }
 
 // The candidate of [c0, c1) (c0 < c1) whose CDF interval holds u.
+// std::upper_bound over [c0, c1 - 1) in its branch-free form (the halving steps select with a
+// conditional move; the comparisons depend on u, and their branches mispredicted): the first
+// candidate whose CDF exceeds u, or the last one.
 std::uint32_t EllipsoidalConnection::pick(std::uint32_t c0, std::uint32_t c1, double u) const {
-  return std::uint32_t(std::upper_bound(m_cands.begin() + c0, m_cands.begin() + (c1 - 1), u,
-                                        [](double x, const Candidate& c) { return x < c.cdf; }) -
-                       m_cands.begin());
+  const Candidate* base = m_cands.data() + c0;
+  std::uint32_t len = c1 - 1 - c0;
+  if (len == 0) return c0;
+  while (len > 1) {
+    const std::uint32_t half = len / 2;
+    base = u < base[half].cdf ? base : base + half;
+    len -= half;
+  }
+  return std::uint32_t(base - m_cands.data()) + (u < base->cdf ? 0u : 1u);
 }
 
 // One sample among the candidates [c0, c1) of bin k, u in [0, 1) over their CDF; p_outer is the

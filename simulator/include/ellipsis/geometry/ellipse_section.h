@@ -66,6 +66,28 @@ struct SectionSetup {
 
 SectionSetup prepare_section(const Foci& foci, const Triangle& tri);
 
+// The part of a triangle's setup with a sphere (f1 = f2, the confocal case) that depends on the
+// triangle alone: on a sphere the section is a circle, so the frame can be any in-plane pair of
+// axes (prepare_section takes the longest edge's direction), and the edge normals' directions in
+// it, each edge's clipping angle included, do not depend on the centre. A scene keeps its
+// triangles' frames (render/ellipsoidal_connection.h), and a scan point's setup of a triangle is
+// then the centre's offsets alone: on the bunny the three atan2 and the plane's normal were most
+// of a picked triangle's setup.
+struct SphereSectionFrame {
+  bool degenerate = true;  // as SectionSetup::degenerate
+  double area = 0.0;
+  Vec3 n = Vec3::UnitZ(), a1 = Vec3::UnitX(), a2 = Vec3::UnitY();
+  double en[3][2] = {};                   // inward unit edge normals in (a1, a2)
+  double alpha[3] = {}, en_norm[3] = {};  // their directions' angles and lengths
+};
+SphereSectionFrame sphere_section_frame(const Triangle& tri);
+
+// prepare_section for the sphere about foci.f1 (foci.h == 0) from the triangle's frame and its
+// exact range (sphere_path_length_range(foci.f1, tri), which a culling query has already
+// computed): the same setup, without recomputing either.
+SectionSetup prepare_sphere_section(const Foci& foci, const Triangle& tri,
+                                    const SphereSectionFrame& frame, const PathLengthRange& range);
+
 // One ellipse section at one tau, with its arcs inside the triangle.
 struct EllipseSection {
   double tau = 0.0, a = 0.0, b = 0.0;

@@ -102,7 +102,13 @@ struct ConnectionMesh {
   std::vector<double> slot_area, slot_diameter;          // area and diameter
   std::vector<std::array<double, 3>> slot_edge_length2;  // |p1-p0|^2, |p2-p1|^2, |p0-p2|^2
   std::vector<std::int8_t> slot_side;                    // solid_side
-  std::vector<Cluster> clusters;                         // a cut of the BVH, in leaf order
+  // The triangles' sphere frames (geometry/ellipse_section.h), for the setups of foci f1 = f2,
+  // when the mesh has at most kSphereFrameTriangles triangles (empty above: each setup makes its
+  // own). On the bunny confocal at 16 samples the setups of the picked triangles were 7 % of the
+  // render with their frames made per scan point.
+  static constexpr std::size_t kSphereFrameTriangles = 65536;  // ~12 MB of frames at most
+  std::vector<SphereSectionFrame> slot_sphere_frame;
+  std::vector<Cluster> clusters;  // a cut of the BVH, in leaf order
 };
 
 // The highest BVH nodes with at most kClusterTriangles triangles, in leaf order (for
