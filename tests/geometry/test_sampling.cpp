@@ -97,8 +97,6 @@ TEST(Sampling, WeightIsUnbiasedForAreaRate) {
     ArcSample s;
     sample_arcs(sec, u(rng), &s);
     const double v = g(s.x) * s.weight();
-    // The per-length and per-angle forms agree.
-    ASSERT_NEAR(s.jacobian_length() / s.pdf_length(), s.weight(), 1e-9 * s.weight());
     sum += v;
     sum2 += v * v;
   }
@@ -126,8 +124,8 @@ TEST(Sampling, EstimateContributionConvergesToIntegral) {
         const double phi = arc.start + arc.length * gl.x[k];
         const Vec3 x = sec.point(phi);
         const double c1 = sec.n.dot((f1 - x).normalized()), c2 = sec.n.dot((f2 - x).normalized());
-        want += gl.w[k] * arc.length * std::abs(c1 * c2) / ((x - f1).squaredNorm() *
-                (x - f2).squaredNorm()) * sec.measure(phi);
+        want += gl.w[k] * arc.length * std::abs(c1 * c2) /
+                ((x - f1).squaredNorm() * (x - f2).squaredNorm()) * sec.measure(phi);
       }
     }
     const double e8 = estimate_contribution(sec, f1, f2, 8);

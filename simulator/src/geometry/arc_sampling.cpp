@@ -17,13 +17,12 @@ bool sample_arcs(const EllipseSection& sec, double u, ArcSample* out) {
   for (; i + 1 < arcs.count && t >= arcs.arcs[i].length; ++i) t -= arcs.arcs[i].length;
   const Arc& arc = arcs.arcs[i];
   const double phi = arc.start + std::clamp(t, 0.0, arc.length);
-  const SineCosine sc = sine_cosine(phi);  // one pair for all three
+  const SineCosine sc = sine_cosine(phi);  // one pair for both
   const double cp = sc.cos, sp = sc.sin;
   out->phi = phi;
   out->x = sec.point(cp, sp);
   out->pdf_angle = 1.0 / total;
   out->measure = sec.measure_cos(cp);
-  out->speed = sec.speed(cp, sp);
   return true;
 }
 

@@ -125,15 +125,11 @@ ConnectionMesh::ConnectionMesh(const PathLengthBvh& b, const std::vector<std::in
   r0 = g1 > g0 ? 1.0 / (w * (g1 - g0)) : 0.0;
   r1 = g2 > g1 ? 1.0 / (w * (g2 - g1)) : 0.0;
 }
-// Both pieces computed and one selected, without branches: build_bins evaluates it at every bin
-// end of every candidate triangle, where which piece applies changes once per triangle and the
-// branches were mispredicted there (the same values as choosing first).
 [[gnu::always_inline]] inline double EllipsoidalConnection::Tent::cdf(double t) const {
-  const double a = t - g0, b = g2 - t;
-  const double rise = a * a * r0, fall = 1.0 - b * b * r1;
-  double c = t < g1 ? rise : fall;
-  c = t <= g0 ? 0.0 : c;
-  return t >= g2 ? 1.0 : c;
+  if (t <= g0) return 0.0;
+  if (t >= g2) return 1.0;
+  if (t < g1) return (t - g0) * (t - g0) * r0;
+  return 1.0 - (g2 - t) * (g2 - t) * r1;
 }
 double EllipsoidalConnection::Tent::pdf(double t) const {
   if (t < g0 || t > g2) return 0.0;

@@ -18,13 +18,11 @@ struct ArcSample {
   double phi = 0.0;
   double pdf_angle = 0.0;  // per unit phi
   double measure = 0.0;    // dA / (dtau dphi) at x
-  double speed = 0.0;      // dl / dphi at x
   // dA / dtau per sample: the factor the integrand f(x) is multiplied by (Monte Carlo over the
-  // arcs of dA/dtau-weighted quantities). Zero when there are no arcs.
+  // arcs of dA/dtau-weighted quantities). Zero when there are no arcs. (The per-length forms,
+  // with the arc's speed EllipseSection::speed, are left to callers that want them: the
+  // renderer does not, and the speed's square root was 1 % of a 16-sample bunny render.)
   double weight() const { return pdf_angle > 0.0 ? measure / pdf_angle : 0.0; }
-  // Per-unit-arc-length pdf and coarea Jacobian (dA = J dtau dl), for callers that want them.
-  double pdf_length() const { return speed > 0.0 ? pdf_angle / speed : 0.0; }
-  double jacobian_length() const { return speed > 0.0 ? measure / speed : 0.0; }
 };
 
 // u in [0, 1). Returns false (and a zero sample) if the section has no arcs. Deterministic.
