@@ -34,6 +34,16 @@ bool degenerate_cross(double cn, double diam) {
   return !(cn > 1e-13 * diam * diam) || !std::isfinite(cn);
 }
 
+// The unit in-plane direction of the triangle's longest edge (normal n): a circle's frame axis,
+// well conditioned for any triangle.
+Vec3 longest_edge_axis(const Triangle& tri, const Vec3& n) {
+  Vec3 e = tri.p1 - tri.p0;
+  if ((tri.p2 - tri.p1).squaredNorm() > e.squaredNorm()) e = tri.p2 - tri.p1;
+  if ((tri.p0 - tri.p2).squaredNorm() > e.squaredNorm()) e = tri.p0 - tri.p2;
+  e -= e.dot(n) * n;
+  return e.normalized();
+}
+
 }  // namespace
 
 SphereSectionFrame sphere_section_frame(const Triangle& tri) {
@@ -43,12 +53,7 @@ SphereSectionFrame sphere_section_frame(const Triangle& tri) {
   f.area = 0.5 * cn;
   if (degenerate_cross(cn, tri.diameter())) return f;
   f.n = cr / cn;
-  // The longest edge's direction (well conditioned for any triangle).
-  Vec3 e = tri.p1 - tri.p0;
-  if ((tri.p2 - tri.p1).squaredNorm() > e.squaredNorm()) e = tri.p2 - tri.p1;
-  if ((tri.p0 - tri.p2).squaredNorm() > e.squaredNorm()) e = tri.p0 - tri.p2;
-  e -= e.dot(f.n) * f.n;
-  f.a1 = e.normalized();
+  f.a1 = longest_edge_axis(tri, f.n);
   f.a2 = f.n.cross(f.a1);
   // The edges in the frame (differences of the vertices' coordinates, whatever the origin).
   const Vec3* p[3] = {&tri.p0, &tri.p1, &tri.p2};
@@ -112,12 +117,9 @@ SectionSetup prepare_section(const Foci& foci, const Triangle& tri) {
     return prepare_sphere_section(foci, tri, sphere_section_frame(tri),
                                   sphere_path_length_range(foci.f1, tri));
   SectionSetup s;
-  // The exact range, and the same as excess path length from the cancellation-free
-  // Foci::excess: at the vertices for the max (L is convex), at the candidate minimisers for
-  // the min. The confocal sphere (h = 0) has a closed-form range (closest point on the
-  // triangle), and there the excess is L itself.
-  // The spheroid (h > 0): the exact range from the path length's candidate minimisers and the
-  // vertices, as excess path length from the cancellation-free Foci::excess.
+  // The spheroid (h > 0): the exact range as excess path length from the cancellation-free
+  // Foci::excess, at the vertices for the max (L is convex), at the candidate minimisers for the
+  // min. (The sphere's closed-form range is the closest point's, and its excess is L itself.)
   const Vec3 cr = tri.accurate_cross();
   Vec3 m[5];
   const int count = path_length_minimisers(foci.f1, foci.f2, tri, cr, m);
@@ -150,14 +152,7 @@ SectionSetup prepare_section(const Foci& foci, const Triangle& tri) {
       vn = 0.0;
     }
   }
-  if (vn == 0.0) {
-    // Circle: take the longest edge's direction (well conditioned for any triangle).
-    Vec3 e = tri.p1 - tri.p0;
-    if ((tri.p2 - tri.p1).squaredNorm() > e.squaredNorm()) e = tri.p2 - tri.p1;
-    if ((tri.p0 - tri.p2).squaredNorm() > e.squaredNorm()) e = tri.p0 - tri.p2;
-    e -= e.dot(s.n) * s.n;
-    a1 = e.normalized();
-  }
+  if (vn == 0.0) a1 = longest_edge_axis(tri, s.n);  // a circle: any in-plane axis
   s.a1 = a1;
   s.a2 = s.n.cross(a1);
   s.dn = s.n.dot(tri.p0 - foci.centre);
