@@ -99,8 +99,6 @@ SectionSetup prepare_sphere_section(const Foci& foci, const Triangle& tri,
     const Vec3 r = (*p[i] - foci.centre) - s.dn * s.n;  // relative to the centre: well scaled
     s.y[i][0] = r.dot(s.a1);
     s.y[i][1] = r.dot(s.a2);
-  }
-  for (int i = 0; i < 3; ++i) {
     s.en[i][0] = frame.en[i][0];
     s.en[i][1] = frame.en[i][1];
     s.ec[i] = s.en[i][0] * s.y[i][0] + s.en[i][1] * s.y[i][1];
@@ -136,25 +134,17 @@ SectionSetup prepare_section(const Foci& foci, const Triangle& tri) {
   s.n = cr / cn;
   s.h = foci.h;
 
-  double un = foci.axis.dot(s.n), vn = 0.0;
-  Vec3 a1 = Vec3::Zero();
-  {
-    Vec3 v = foci.axis - un * s.n;
-    v -= v.dot(s.n) * s.n;  // second pass: v carries rounding of size eps along n, which
-                            // normalisation would amplify by 1 / |v| (nearly normal axes)
-    vn = v.norm();
-    // Below 1e-12 the section is a circle to a relative 1e-24 (m1 / m2 = a / S): any in-plane
-    // direction is an axis. Above it, the direction error eps / |v| moves points by at most
-    // (m1 - m2) eps / |v| <= a |v| eps, i.e. rounding.
-    if (vn > 1e-12) {
-      a1 = v / vn;
-    } else {
-      vn = 0.0;
-    }
-  }
-  if (vn == 0.0) a1 = longest_edge_axis(tri, s.n);  // a circle: any in-plane axis
-  s.a1 = a1;
-  s.a2 = s.n.cross(a1);
+  const double un = foci.axis.dot(s.n);
+  Vec3 v = foci.axis - un * s.n;
+  v -= v.dot(s.n) * s.n;  // second pass: v carries rounding of size eps along n, which
+                          // normalisation would amplify by 1 / |v| (nearly normal axes)
+  double vn = v.norm();
+  // Below 1e-12 the section is a circle to a relative 1e-24 (m1 / m2 = a / S): any in-plane
+  // direction is an axis. Above it, the direction error eps / |v| moves points by at most
+  // (m1 - m2) eps / |v| <= a |v| eps, i.e. rounding.
+  if (!(vn > 1e-12)) vn = 0.0;
+  s.a1 = vn > 0.0 ? Vec3(v / vn) : longest_edge_axis(tri, s.n);
+  s.a2 = s.n.cross(s.a1);
   s.dn = s.n.dot(tri.p0 - foci.centre);
   s.o = foci.centre + s.dn * s.n;
   const double h2 = foci.h * foci.h;

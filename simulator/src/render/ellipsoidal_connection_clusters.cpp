@@ -125,22 +125,20 @@ std::vector<ConnectionMesh::Cluster> cut_clusters(const PathLengthBvh& bvh,
     }
     if (c.area > 0.0) c.centroid /= c.area;
     // Covariance of the area: each triangle's own, (1/12) sum (p_i - g)(p_i - g)^T about its
-    // centroid g, plus its centroid's offset (parallel axes), area-weighted.
-    Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
+    // centroid g, plus its centroid's offset (parallel axes), area-weighted; and the offset-normal
+    // moment, sum area (g - centroid) n^T (both 0 for a cluster without area).
+    Eigen::Matrix3d spread = Eigen::Matrix3d::Zero(), offset_normal = Eigen::Matrix3d::Zero();
     for (std::uint32_t s = c.slot_begin; s < c.slot_end && c.area > 0.0; ++s) {
       const Triangle& t = bvh.slot_triangle(s);
       const Vec3 g = t.centroid(), d = g - c.centroid;
       Eigen::Matrix3d m = d * d.transpose();
       for (const Vec3& p : {t.p0, t.p1, t.p2}) m += (p - g) * (p - g).transpose() / 12.0;
       spread += area[bvh.order()[s]] / c.area * m;
+      offset_normal += area[bvh.order()[s]] * d * slot_normal[s].transpose();
     }
     c.spread = spread.cast<float>();
-    normal_cone(bvh, area, slot_normal, &c);
-    Eigen::Matrix3d offset_normal = Eigen::Matrix3d::Zero();
-    for (std::uint32_t s = c.slot_begin; s < c.slot_end; ++s)
-      offset_normal += area[bvh.order()[s]] * (bvh.slot_triangle(s).centroid() - c.centroid) *
-                       slot_normal[s].transpose();
     c.offset_normal = offset_normal.cast<float>();
+    normal_cone(bvh, area, slot_normal, &c);
     out.push_back(c);
   }
   return out;
