@@ -21,7 +21,8 @@ namespace {
 
 double area(const TriangleMesh& m) {
   double a = 0;
-  for (const auto& f : m.faces) a += Triangle{m.vertices[f[0]], m.vertices[f[1]], m.vertices[f[2]]}.area();
+  for (const auto& f : m.faces)
+    a += Triangle{m.vertices[f[0]], m.vertices[f[1]], m.vertices[f[2]]}.area();
   return a;
 }
 
@@ -32,7 +33,8 @@ RenderConfig parse(const std::string& text, const std::filesystem::path& base = 
 }
 
 std::filesystem::path temp_dir() {
-  const auto d = std::filesystem::temp_directory_path() / ("ellipsis_test_scene_" + std::to_string(getpid()));
+  const auto d =
+      std::filesystem::temp_directory_path() / ("ellipsis_test_scene_" + std::to_string(getpid()));
   std::filesystem::create_directories(d);
   return d;
 }
@@ -62,7 +64,8 @@ TEST(Shapes, RotationConventionIsRzRyRx) {
 }
 
 TEST(Scene, QuadFacesTheWallWithContractCorners) {
-  const Scene s = build_scene(parse("scene: {objects: [{shape: quad, size: [0.4, 0.2], position: [0.1, 0.2, 0.5]}]}"));
+  const Scene s = build_scene(
+      parse("scene: {objects: [{shape: quad, size: [0.4, 0.2], position: [0.1, 0.2, 0.5]}]}"));
   ASSERT_EQ(s.triangle_count(), 2u);
   for (const Vec3& v : s.vertices) {
     EXPECT_NEAR(v.z(), 0.5, 1e-15);
@@ -74,7 +77,9 @@ TEST(Scene, QuadFacesTheWallWithContractCorners) {
 }
 
 TEST(Scene, ObjectBehindTheWallIsAnError) {
-  const RenderConfig c = parse("scene: {objects: [{shape: quad, size: [1, 1], position: [0, 0, 0.2], rotation: [60, 0, 0]}]}");
+  const RenderConfig c = parse(
+      "scene: {objects: [{shape: quad, size: [1, 1], position: [0, 0, 0.2], rotation: [60, 0, "
+      "0]}]}");
   try {
     build_scene(c);
     FAIL() << "expected InputError";
@@ -99,7 +104,8 @@ TEST(Mesh, ObjAndPlyLoadTheSameTriangles) {
 }
 
 TEST(Mesh, ShippedBunnyLoads) {
-  const TriangleMesh m = load_mesh(std::filesystem::path(ELLIPSIS_SOURCE_DIR) / "configs/meshes/bunny.obj", {"test"});
+  const TriangleMesh m =
+      load_mesh(std::filesystem::path(ELLIPSIS_SOURCE_DIR) / "configs/meshes/bunny.obj", {"test"});
   EXPECT_EQ(m.faces.size(), 3674u);
   const auto b = m.bounds();
   EXPECT_NEAR(b[1].y() - b[0].y(), 9.658, 1e-2);
@@ -167,7 +173,8 @@ TEST(Scene, MeshTessellationSubdividesAndIsBounded) {
       {"scene.yaml:1", "4195328 triangles", "lower tessellation"});
 }
 
-void expect_mesh_error(const std::string& name, const std::string& content, const std::string& needle) {
+void expect_mesh_error(const std::string& name, const std::string& content,
+                       const std::string& needle) {
   const auto path = temp_dir() / name;
   if (!content.empty()) std::ofstream(path) << content;
   try {
@@ -195,16 +202,22 @@ TEST(Scene, ZeroAreaTrianglesAreDroppedWithOneWarning) {
   const auto d = temp_dir();
   std::ofstream(d / "degenerate.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\n"
                                          "f 1 2 3\nf 1 2 4\nf 1 1 3\n";
-  const Scene s = build_scene(parse("scene: {objects: [{shape: mesh, mesh: degenerate.obj, position: [0, 0, 1]}]}", d));
+  const Scene s = build_scene(
+      parse("scene: {objects: [{shape: mesh, mesh: degenerate.obj, position: [0, 0, 1]}]}", d));
   EXPECT_EQ(s.triangle_count(), 1u);
   ASSERT_EQ(s.warnings.size(), 1u);
-  EXPECT_NE(s.warnings[0].find("dropped 2 zero-area triangles"), std::string::npos) << s.warnings[0];
+  EXPECT_NE(s.warnings[0].find("dropped 2 zero-area triangles"), std::string::npos)
+      << s.warnings[0];
 }
 
 TEST(Scene, MeshIsCentredScaledRotatedAndPlaced) {
   const auto d = temp_dir();
-  std::ofstream(d / "tri.obj") << "v 10 10 10\nv 12 10 10\nv 10 14 10\n" "f 1 2 3\n";
-  const Scene s = build_scene(parse("scene: {objects: [{shape: mesh, mesh: tri.obj, scale: 0.5, rotation: [0, 0, 90], position: [0, 0, 1]}]}", d));
+  std::ofstream(d / "tri.obj") << "v 10 10 10\nv 12 10 10\nv 10 14 10\n"
+                                  "f 1 2 3\n";
+  const Scene s =
+      build_scene(parse("scene: {objects: [{shape: mesh, mesh: tri.obj, scale: 0.5, rotation: [0, "
+                        "0, 90], position: [0, 0, 1]}]}",
+                        d));
   // Centre (11, 12, 10) -> origin; scale 0.5; Rz(90): (x, y) -> (-y, x); then + (0, 0, 1).
   EXPECT_NEAR((s.vertices[0] - Vec3(1.0, -0.5, 1.0)).norm(), 0, 1e-14);
   EXPECT_NEAR((s.vertices[1] - Vec3(1.0, 0.5, 1.0)).norm(), 0, 1e-14);
@@ -212,8 +225,9 @@ TEST(Scene, MeshIsCentredScaledRotatedAndPlaced) {
 }
 
 TEST(Embree, IntersectAndVisibility) {
-  const Scene s = build_scene(parse("scene: {objects: [{shape: quad, size: [1, 1], position: [0, 0, 1]},"
-                                    "{shape: quad, size: [0.2, 0.2], position: [0, 0, 0.5]}]}"));
+  const Scene s =
+      build_scene(parse("scene: {objects: [{shape: quad, size: [1, 1], position: [0, 0, 1]},"
+                        "{shape: quad, size: [0.2, 0.2], position: [0, 0, 0.5]}]}"));
   const EmbreeScene rays(s);
   const RayHit h = rays.intersect(Vec3(0.3, 0.3, 0), Vec3::UnitZ());
   ASSERT_TRUE(h.hit);
@@ -231,9 +245,10 @@ TEST(Embree, IntersectAndVisibility) {
 }
 
 TEST(Embree, StreamVisibilityIsTheSingleRays) {
-  // visible_from traces the rays of visible() as one coherent stream: the same answer for each,
-  // on the bunny from a wall spot (points on its surface, about half of them hidden, and points
-  // in the space around it), the coincident point included; and all visible without geometry.
+  // visible_from traces the rays of visible() as one stream, as packets or as single rays: the
+  // same answer for each, on the bunny from a wall spot (points on its surface, about half of
+  // them hidden, and points in the space around it), the coincident point included; and all
+  // visible without geometry.
   auto doc = ConfigDocument::load_string(
       "scene: {objects: [{shape: mesh, mesh: configs/meshes/bunny.obj, position: [0, 0, 0.7],"
       " scale: 0.052}]}",
@@ -251,19 +266,21 @@ TEST(Embree, StreamVisibilityIsTheSingleRays) {
     to.push_back(t.p0 + a * (t.p1 - t.p0) + b * (t.p2 - t.p0));
     to.push_back(s.lo + Vec3(u(rng), u(rng), u(rng)).cwiseProduct(s.hi - s.lo));
   }
-  std::vector<std::uint8_t> got(to.size());
-  rays.visible_from(from, to.data(), to.size(), got.data());
-  std::size_t hidden = 0;
-  for (std::size_t i = 0; i < to.size(); ++i) {
-    EXPECT_EQ(bool(got[i]), rays.visible(from, to[i])) << i;
-    hidden += got[i] == 0;
+  for (const auto mode : {EmbreeScene::Coherence::Coherent, EmbreeScene::Coherence::Incoherent}) {
+    std::vector<std::uint8_t> got(to.size());
+    rays.visible_from(from, to.data(), to.size(), got.data(), mode);
+    std::size_t hidden = 0;
+    for (std::size_t i = 0; i < to.size(); ++i) {
+      EXPECT_EQ(bool(got[i]), rays.visible(from, to[i])) << i;
+      hidden += got[i] == 0;
+    }
+    EXPECT_GT(hidden, to.size() / 5);
+    EXPECT_LT(hidden, to.size() * 4 / 5);
+    const EmbreeScene none(Scene{});
+    std::vector<std::uint8_t> all(to.size(), 0);
+    none.visible_from(from, to.data(), to.size(), all.data(), mode);
+    EXPECT_EQ(std::count(all.begin(), all.end(), 1), std::ptrdiff_t(to.size()));
   }
-  EXPECT_GT(hidden, to.size() / 5);
-  EXPECT_LT(hidden, to.size() * 4 / 5);
-  const EmbreeScene none(Scene{});
-  std::vector<std::uint8_t> all(to.size(), 0);
-  none.visible_from(from, to.data(), to.size(), all.data());
-  EXPECT_EQ(std::count(all.begin(), all.end(), 1), std::ptrdiff_t(to.size()));
 }
 
 }  // namespace

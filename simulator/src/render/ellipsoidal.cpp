@@ -120,6 +120,13 @@ constexpr double kClusterGuideRays = 3.5;
 // plain uniform numbers, so the per-thread memory stays bounded).
 constexpr long long kMaxArcStrata = 1 << 14;
 
+// A pair's occlusion rays go to Embree as packets, ordered along a Morton curve of their end
+// points, from this many samples per bin on; below, its single-ray stream is faster
+// (VisibilityBatch::set_coherent). On the bunny, the two ways timed on the same batches: packets
+// 1.85x the single rays' time at 1 sample per bin, 1.26x at 8, 1.03x at 24, 1.00x at 32, 0.93x at
+// 48, 0.91x at 64 (docs/bench.md, "Occlusion rays").
+constexpr double kCoherentSamplesPerBin = 32.0;
+
 // Per-thread state, reused across pairs so the hot path does not allocate.
 struct Scratch {
   explicit Scratch(const ConnectionMesh& mesh) : connection(mesh) {}
@@ -370,6 +377,7 @@ class EllipsoidalEstimator final : public Estimator {
     // At one sample per bin only a pair given more than that has samples to move (the others
     // keep one per bin: uniform).
     const bool proportional = allocating && (samples > 1 || per_bin > 1.0);
+    sc.batch.set_coherent(per_bin >= kCoherentSamplesPerBin);
     const double spare = (per_bin - 1.0) * double(active);  // beyond one per active bin
     double carry = 0.0;
     const int k0 = conn.first_bin();

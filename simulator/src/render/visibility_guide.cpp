@@ -31,6 +31,9 @@ void locate(const std::vector<int>& a, int i, int* k, double* w1) {
   *w1 = std::clamp(double(i - a[*k]) / double(a[*k + 1] - a[*k]), 0.0, 1.0);
 }
 
+// An anchor's rays go to Embree this many at a time (bounds the per-thread buffers).
+constexpr std::size_t kRayChunk = 4096;
+
 // The lattice's stride for n targets within max_rays (capped at kGuideRayCap), 0 for no guide.
 constexpr double kGuideRayCap = 5e7;  // one byte per ray
 int lattice_stride(int nx, int ny, std::size_t n, double max_rays) {
@@ -65,13 +68,31 @@ VisibilityGuide::VisibilityGuide(const EmbreeScene& rays, const SpotGrid& grid,
   m_triangles = n;
   m_stride = stride;
   m_bits.assign(na * n, 0);
+  // An anchor's rays go to Embree as a stream of single rays, a chunk at a time (the 940,544-
+  // triangle bunny's scene setup 2.1-2.7 s against 2.4-3.2 s one ray per call; as coherent
+  // packets along a Morton curve of the centroids, 2.7-3.4 s).
   parallel_for(na, [&](std::size_t a) {
     const Vec3& s = grid.spots[std::size_t(ax[a / ay.size()]) * ny + ay[a % ay.size()]].p;
-    for (std::size_t f = 0; f < n; ++f) {
-      // A triangle that is not small against its distance can be partly visible whatever its
-      // centroid says (and the part in a given bin need not be the centroid's): no guidance.
-      const bool small = diameters[f] < kSmall * (centroids[f] - s).norm();
-      m_bits[a * n + f] = !small || rays.visible(s, centroids[f]) ? 1 : 0;
+    std::vector<std::uint32_t> targets;
+    std::vector<Vec3> points;
+    std::vector<std::uint8_t> seen;
+    for (std::size_t f0 = 0; f0 < n; f0 += kRayChunk) {
+      targets.clear();
+      points.clear();
+      for (std::size_t f = f0; f < std::min(n, f0 + kRayChunk); ++f) {
+        // A triangle that is not small against its distance can be partly visible whatever its
+        // centroid says (and the part in a given bin need not be the centroid's): no guidance.
+        if (diameters[f] < kSmall * (centroids[f] - s).norm()) {
+          targets.push_back(std::uint32_t(f));
+          points.push_back(centroids[f]);
+        } else {
+          m_bits[a * n + f] = 1;
+        }
+      }
+      seen.resize(targets.size());
+      rays.visible_from(s, points.data(), points.size(), seen.data(),
+                        EmbreeScene::Coherence::Incoherent);
+      for (std::size_t j = 0; j < targets.size(); ++j) m_bits[a * n + targets[j]] = seen[j];
     }
   });
   build_near(ax.size(), ay.size());

@@ -113,8 +113,8 @@ bool EmbreeScene::visible(const Vec3& from, const Vec3& to) const {
   return ray.tfar >= 0.0f;  // Embree sets tfar = -inf when occluded
 }
 
-void EmbreeScene::visible_from(const Vec3& from, const Vec3* to, std::size_t n,
-                               std::uint8_t* out) const {
+void EmbreeScene::visible_from(const Vec3& from, const Vec3* to, std::size_t n, std::uint8_t* out,
+                               Coherence coherence) const {
   if (m_impl->empty) {
     std::fill(out, out + n, std::uint8_t(1));
     return;
@@ -132,7 +132,8 @@ void EmbreeScene::visible_from(const Vec3& from, const Vec3* to, std::size_t n,
   }
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  context.flags = coherence == Coherence::Coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
+                                                   : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
   rtcOccluded1M(m_impl->scene, &context, rays.data(), unsigned(n), sizeof(RTCRay));
   for (std::size_t i = 0; i < n; ++i) out[i] = rays[i].tfar >= 0.0f ? 1 : 0;
 }

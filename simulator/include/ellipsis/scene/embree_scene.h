@@ -13,8 +13,8 @@ namespace ellipsis {
 
 struct RayHit {
   bool hit = false;
-  double t = 0.0;            // distance along the unit direction
-  std::uint32_t face = 0;    // index into Scene::faces
+  double t = 0.0;          // distance along the unit direction
+  std::uint32_t face = 0;  // index into Scene::faces
 };
 
 class EmbreeScene {
@@ -32,9 +32,13 @@ class EmbreeScene {
   // excluded by a relative margin (1e-5 of the distance, ~100x float rounding at the
   // scene's scale), so a point on a triangle is visible from outside it.
   bool visible(const Vec3& from, const Vec3& to) const;
-  // visible(from, to[i]) for i < n into out[i] (1 or 0), traced as one coherent stream (Embree's
-  // packet traversal for rays that share an origin): the same rays as visible(), bit for bit.
-  void visible_from(const Vec3& from, const Vec3* to, std::size_t n, std::uint8_t* out) const;
+  // How the rays of one visible_from call lie. Coherent: neighbours in the array point nearly the
+  // same way (Embree traces them as packets, which pays only then); Incoherent: anything else.
+  enum class Coherence { Incoherent, Coherent };
+  // visible(from, to[i]) for i < n into out[i] (1 or 0), traced as one stream: the same rays as
+  // visible(), bit for bit, in either mode.
+  void visible_from(const Vec3& from, const Vec3* to, std::size_t n, std::uint8_t* out,
+                    Coherence coherence) const;
 
  private:
   struct Impl;
