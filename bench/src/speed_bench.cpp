@@ -1,8 +1,8 @@
 // The bench ladder: the reference first (cached), then every rung of every method, `repeats`
-// independent seeds each. A rung's time is the renderer's own `seconds_render` (wall time of the
-// estimator passes; the scene build is reported apart, as it is paid once per scene whatever the
-// budget). Run seeds are 1 + repeat + 1000 * rung, disjoint from the reference's; each method's
-// ladder starts with one untimed warm-up render.
+// independent seeds each, in rounds (every rung once, then again). A rung's time is the renderer's
+// own `seconds_render` (wall time of the estimator passes; the scene build is reported apart, as it
+// is paid once per scene whatever the budget). Run seeds are 1 + repeat + 1000 * rung, disjoint
+// from the reference's; each method's ladder starts with one untimed warm-up render.
 #include <fmt/format.h>
 
 #include <chrono>
@@ -10,9 +10,11 @@
 #include <ctime>
 #include <fstream>
 #include <thread>
+#include <utility>
+#include <vector>
 
-#include "ellipsis/render/renderer.h"
 #include "ellipsis/bench/speed_bench.h"
+#include "ellipsis/render/renderer.h"
 
 #include "ellipsis/core/memory_budget.h"
 
@@ -32,57 +34,74 @@ struct Rung {
   double budget;
 };
 
-BenchRun run_rung(const BenchConfig& config, const BenchLadder& ladder, const Rung& rung,
-                  int rung_index, const BenchReference& ref, const BenchOptions& options) {
+// A rung's repeats so far, summed (finish_rung takes their means).
+struct RungSums {
   BenchRun run;
-  run.method = ladder.method;
-  run.kind = rung.kind;
-  run.budget = rung.budget;
-  run.repeats = config.bench.repeats;
   double e2 = 0;
-  std::vector<double> order_e2(ref.order_H.size(), 0.0);
-  for (int r = 0; r < config.bench.repeats; ++r) {
-    RenderConfig c = config.render;
-    c.render.method = ladder.method;
-    if (rung.kind == BudgetKind::Samples) {
-      c.render.samples = (long long)rung.budget;
-      c.render.time_budget = 0;
-    } else {
-      c.render.time_budget = rung.budget;  // fitted passes: render.samples does not limit it
-    }
-    c.render.seed = 1 + (unsigned long long)r + 1000ULL * (unsigned long long)rung_index;
-    c.ground_truth.enabled = false;
-    c.output.previews = false;
-    RenderOptions opt;
-    opt.threads = options.threads;
-    const RenderResult res = render(c, opt);
-    const ErrorMetrics m = compare_to_reference(res.capture.H, ref.H);
-    e2 += m.rel_l2 * m.rel_l2;
-    // Every recorded order against its own reference (an order with no signal, e.g. where
-    // nothing interreflects, has no relative error: left at 0).
-    for (std::size_t o = 0; o < order_e2.size() && o < res.order_H.size(); ++o) {
-      bool any = false;
-      for (float v : ref.order_H[o]) any |= v != 0.0f;
-      if (!any) continue;
-      const double e = compare_to_reference(res.order_H[o], ref.order_H[o]).rel_l2;
-      order_e2[o] += e * e;
-    }
-    run.max_bin += m.max_bin;
-    run.p999_bin += m.p999_bin;
-    run.rel_sum += m.rel_sum;
-    run.seconds += res.stats.seconds_render;
-    run.seconds_scene += res.stats.seconds_scene;
-    run.cpu_seconds += res.stats.cpu_seconds_render;
-    run.samples = res.stats.samples_per_point;  // the same for every repeat of a sample rung
-    run.threads = res.stats.threads;
-    run.triangles = res.stats.triangles;
+  std::vector<double> order_e2;
+};
+
+RungSums start_rung(const BenchConfig& config, const BenchLadder& ladder, const Rung& rung,
+                    const BenchReference& ref) {
+  RungSums sums;
+  sums.run.method = ladder.method;
+  sums.run.kind = rung.kind;
+  sums.run.budget = rung.budget;
+  sums.run.repeats = config.bench.repeats;
+  sums.order_e2.assign(ref.order_H.size(), 0.0);
+  return sums;
+}
+
+// Repeat r of a rung (seed 1 + r + 1000 x rung_index), added to its sums.
+void run_repeat(const BenchConfig& config, const BenchLadder& ladder, const Rung& rung,
+                int rung_index, int r, const BenchReference& ref, const BenchOptions& options,
+                RungSums* sums) {
+  RenderConfig c = config.render;
+  c.render.method = ladder.method;
+  if (rung.kind == BudgetKind::Samples) {
+    c.render.samples = (long long)rung.budget;
+    c.render.time_budget = 0;
+  } else {
+    c.render.time_budget = rung.budget;  // fitted passes: render.samples does not limit it
   }
-  const double n = double(config.bench.repeats);
-  run.rel_l2 = std::sqrt(e2 / n);
+  c.render.seed = 1 + (unsigned long long)r + 1000ULL * (unsigned long long)rung_index;
+  c.ground_truth.enabled = false;
+  c.output.previews = false;
+  RenderOptions opt;
+  opt.threads = options.threads;
+  const RenderResult res = render(c, opt);
+  const ErrorMetrics m = compare_to_reference(res.capture.H, ref.H);
+  BenchRun& run = sums->run;
+  sums->e2 += m.rel_l2 * m.rel_l2;
+  // Every recorded order against its own reference (an order with no signal, e.g. where
+  // nothing interreflects, has no relative error: left at 0).
+  for (std::size_t o = 0; o < sums->order_e2.size() && o < res.order_H.size(); ++o) {
+    bool any = false;
+    for (float v : ref.order_H[o]) any |= v != 0.0f;
+    if (!any) continue;
+    const double e = compare_to_reference(res.order_H[o], ref.order_H[o]).rel_l2;
+    sums->order_e2[o] += e * e;
+  }
+  run.max_bin += m.max_bin;
+  run.p999_bin += m.p999_bin;
+  run.rel_sum += m.rel_sum;
+  run.seconds += res.stats.seconds_render;
+  run.seconds_scene += res.stats.seconds_scene;
+  run.cpu_seconds += res.stats.cpu_seconds_render;
+  run.samples = res.stats.samples_per_point;  // the same for every repeat of a sample rung
+  run.threads = res.stats.threads;
+  run.triangles = res.stats.triangles;
+}
+
+// The means over the repeats, and the errors less the reference's own.
+BenchRun finish_rung(RungSums sums, const BenchReference& ref) {
+  BenchRun run = std::move(sums.run);
+  const double n = double(run.repeats);
+  run.rel_l2 = std::sqrt(sums.e2 / n);
   run.rel_l2_corrected =
       std::sqrt(std::max(0.0, run.rel_l2 * run.rel_l2 - ref.rel_l2_error * ref.rel_l2_error));
-  for (std::size_t o = 0; o < order_e2.size(); ++o) {
-    const double e = std::sqrt(order_e2[o] / n), er = ref.order_rel_l2_error[o];
+  for (std::size_t o = 0; o < sums.order_e2.size(); ++o) {
+    const double e = std::sqrt(sums.order_e2[o] / n), er = ref.order_rel_l2_error[o];
     run.order_rel_l2.push_back(e);
     run.order_rel_l2_corrected.push_back(std::sqrt(std::max(0.0, e * e - er * er)));
   }
@@ -154,10 +173,24 @@ BenchReport run_speed_bench(const BenchConfig& config, const BenchOptions& optio
     for (double t : ladder.time_budgets) rungs.push_back({BudgetKind::Seconds, t});
     // One untimed render of the first rung: the first render of a process pays for the thread
     // pool's start and cold caches, which would otherwise land on the coarsest rung.
-    if (!rungs.empty())
-      (void)run_rung(config, ladder, rungs.front(), 999, report.reference, options);
+    if (!rungs.empty()) {
+      RungSums warm_up = start_rung(config, ladder, rungs.front(), report.reference);
+      run_repeat(config, ladder, rungs.front(), 999, 0, report.reference, options, &warm_up);
+    }
+    // The repeats in rounds, every rung once a round: a machine whose speed drifts over minutes
+    // slows every rung alike instead of the rungs that happened to run then (the sample rungs
+    // and the time budgets they are compared with, above all).
+    std::vector<RungSums> sums;
+    for (const Rung& rung : rungs)
+      sums.push_back(start_rung(config, ladder, rung, report.reference));
+    for (int r = 0; r < s.repeats; ++r) {
+      for (std::size_t i = 0; i < rungs.size(); ++i)
+        run_repeat(config, ladder, rungs[i], int(i), r, report.reference, options, &sums[i]);
+      if (options.log && s.repeats > 1)
+        options.log(fmt::format("{:<11} round {} of {} done", ladder.method, r + 1, s.repeats));
+    }
     for (std::size_t i = 0; i < rungs.size(); ++i) {
-      const BenchRun run = run_rung(config, ladder, rungs[i], int(i), report.reference, options);
+      const BenchRun run = finish_rung(std::move(sums[i]), report.reference);
       report.threads = run.threads;
       if (options.log) {
         std::string orders;
@@ -167,8 +200,8 @@ BenchReport run_speed_bench(const BenchConfig& config, const BenchOptions& optio
         options.log(
             fmt::format("{:<11} {} {:>8g}: {:8.3f} s, {:>7} samples, rel L2 {:.3e}, "
                         "max bin {:.3e}, p99.9 bin {:.3e}{}",
-                        run.method, to_string(run.kind), run.budget, run.seconds,
-                        run.samples, run.rel_l2, run.max_bin, run.p999_bin, orders));
+                        run.method, to_string(run.kind), run.budget, run.seconds, run.samples,
+                        run.rel_l2, run.max_bin, run.p999_bin, orders));
       }
       report.runs.push_back(run);
     }
