@@ -255,10 +255,13 @@ namespace {
 // perfect area model without the fall would give) against the same truth. 24 random triangles,
 // 2-4 cm across, 0.5-1 m away, tilted at random, facing the focus at cosines 0.2-0.8 (so that the
 // path length's minimum is at a vertex, where the tent fits), bins of 5 mm.
-TEST(ConnectionTent, PickWeightsFollowTheIntegrandAcrossBins) {
+// The tent triangles' pick weights per bin against the integrand's share of each bin (brute
+// force on a fine grid), at 5 mm bins (spans of a few bins) and at 0.5 mm (spans of tens, across
+// the chunks of 16 bins EllipsoidalConnection::tent_bins works in): mean relative L2 of the
+// shares.
+std::pair<double, double> tent_share_errors(double dt, int grid) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const double dt = 0.005;
   double err_model = 0, err_area = 0;
   int tents = 0;
   for (int trial = 0; trial < 24; ++trial) {
@@ -282,16 +285,18 @@ TEST(ConnectionTent, PickWeightsFollowTheIntegrandAcrossBins) {
     const Triangle& t = bvh.triangle(0);
     const PathLengthRange r = path_length_range(Vec3::Zero(), Vec3::Zero(), t);
     const int k0 = int(std::floor(r.min / dt)), k1 = int(std::floor(r.max / dt));
-    ASSERT_EQ(conn.query(Vec3::Zero(), Vec3::Zero(), 0.0, dt, k0, k1), 1u);
+    if (conn.query(Vec3::Zero(), Vec3::Zero(), 0.0, dt, k0, k1) != 1u) {
+      ADD_FAILURE() << "trial " << trial << ": the query misses the triangle";
+      continue;
+    }
     conn.set_importance(0, 1.0);
     conn.build();
     const int nb = k1 - k0 + 1;
     std::vector<double> truth(nb, 0.0), area(nb, 0.0);
-    constexpr int kGrid = 600;
-    const double h = 1.0 / kGrid;
-    for (int i = 0; i < kGrid; ++i)
-      for (int j = 0; i + j < kGrid; ++j) {
-        const bool edge = i + j + 1 == kGrid;
+    const double h = 1.0 / grid;
+    for (int i = 0; i < grid; ++i)
+      for (int j = 0; i + j < grid; ++j) {
+        const bool edge = i + j + 1 == grid;
         const double w = edge ? 0.5 : 1.0, o = edge ? 1.0 / 3.0 : 0.5;
         const Vec3 x = t.at((i + o) * h, (j + o) * h);
         const double rr = x.norm(), cz = x.z() / rr, cn = t.normal().dot(x) / rr;
@@ -318,13 +323,22 @@ TEST(ConnectionTent, PickWeightsFollowTheIntegrandAcrossBins) {
   }
   err_model /= tents;
   err_area /= tents;
-  std::printf("bins' shares against the integrand's: model %.4f, exact area %.4f (%d triangles)\n",
-              err_model, err_area, tents);
-  // Measured (mean relative L2 of the shares): the model 1.15 %, the exact area 3.04 %; the tent
-  // without the fall 3.43 %, without the lowered peak 1.23 %, with neither and the overlap floor
-  // at 5 % (sampler revision 17) 4.21 %.
-  EXPECT_LT(err_model, 0.5 * err_area);
-  EXPECT_LT(err_model, 0.02);
+  std::printf(
+      "%g m bins' shares against the integrand's: model %.4f, exact area %.4f (%d triangles)\n", dt,
+      err_model, err_area, tents);
+  return {err_model, err_area};
+}
+
+TEST(ConnectionTent, PickWeightsFollowTheIntegrandAcrossBins) {
+  // Measured (mean relative L2 of the shares) at 5 mm: the model 1.15 %, the exact area 3.04 %;
+  // the tent without the fall 3.43 %, without the lowered peak 1.23 %, with neither and the
+  // overlap floor at 5 % (sampler revision 17) 4.21 %.
+  const auto [model, area] = tent_share_errors(0.005, 600);
+  EXPECT_LT(model, 0.5 * area);
+  EXPECT_LT(model, 0.02);
+  const auto [fine_model, fine_area] = tent_share_errors(0.0005, 1500);
+  EXPECT_LT(fine_model, 0.5 * fine_area);
+  EXPECT_LT(fine_model, 0.025);  // measured 1.41 %, the exact area 3.10 %
 }
 
 // The measured-rate model where a triangle's minimum lies on an edge just short of a vertex (the

@@ -125,11 +125,13 @@ ConnectionMesh::ConnectionMesh(const PathLengthBvh& b, const std::vector<std::in
   r0 = g1 > g0 ? 1.0 / (w * (g1 - g0)) : 0.0;
   r1 = g2 > g1 ? 1.0 / (w * (g2 - g1)) : 0.0;
 }
+// 0 below g0, 1 above g2, the rising and the falling quadratic between: both pieces computed
+// and chosen by selects, so tent_bins' loop over a triangle's bins has no branch that depends on
+// the data (the same values as the branches' form).
 [[gnu::always_inline]] inline double EllipsoidalConnection::Tent::cdf(double t) const {
-  if (t <= g0) return 0.0;
-  if (t >= g2) return 1.0;
-  if (t < g1) return (t - g0) * (t - g0) * r0;
-  return 1.0 - (g2 - t) * (g2 - t) * r1;
+  const double rise = (t - g0) * (t - g0) * r0, fall = 1.0 - (g2 - t) * (g2 - t) * r1;
+  const double v = t >= g2 ? 1.0 : t < g1 ? rise : fall;
+  return t <= g0 ? 0.0 : v;
 }
 double EllipsoidalConnection::Tent::pdf(double t) const {
   if (t < g0 || t > g2) return 0.0;
@@ -314,7 +316,11 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
     if (!(ts.importance > 0.0)) continue;
     const PathLengthRange& r = m_ranges[i];
     const double inv_span = 1.0 / std::max(r.max - r.min, 1e-300);
-    double cdf_lo = -1.0;  // tent CDF at the current bin's lower end, carried across bins
+    const int ka = std::max(ts.k_first, k0), kb = std::min(ts.k_last, k1);
+    if (ts.use_tent) {
+      tent_bins(i, ka, kb, k0, inv_span, bin_weight, bin_weight_all);
+      continue;
+    }
     // Where the tent does not fit but the triangle is modelled (its tau from measured rates),
     // its exact area in each bin (area_below at the bin's ends) instead of the uniform share,
     // times the integrand's fall from the centroid's tau (where the importance was taken) to the
@@ -326,26 +332,18 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
     const SectionSetup* st = exact ? &setup_of(i) : nullptr;
     const double inv_area = exact ? 1.0 / std::max(st->area, 1e-300) : 0.0;
     double area_lo = -1.0;  // area_below at the current bin's lower end, carried likewise
-    // The tent's mean (the path length's over the triangle, to first order) for the fall with
-    // tau (small_patch_falloff); the centroid's for the exact-area weights.
-    double tau_c = ts.use_tent ? (ts.tent.g0 + ts.tent.g1 + ts.tent.g2) / 3.0 : 0.0;
+    // The centroid's tau, for the exact-area weights' fall.
+    double tau_c = 0.0;
     if (exact) {
       const Triangle& tri = m_mesh.bvh.slot_triangle(m_slots[i]);
       tau_c = m_foci.path_length((tri.p0 + tri.p1 + tri.p2) / 3.0);
     }
-    for (int k = std::max(ts.k_first, k0); k <= std::min(ts.k_last, k1); ++k) {
+    for (int k = ka; k <= kb; ++k) {
       const double tau0 = std::max(0.0, m_t0 + k * m_dt), tau1 = m_t0 + (k + 1) * m_dt;
       const double lo = std::max(tau0, r.min), hi = std::min(tau1, r.max);
       const double len = std::max(0.0, hi - lo);  // 0: touches the bin in one tau, no measure
       double share = len * inv_span;
-      if (ts.use_tent) {
-        const double t_lo = cdf_lo >= 0.0 ? cdf_lo : ts.tent.cdf(lo);
-        const double t_hi = ts.tent.cdf(hi);
-        cdf_lo = t_hi;
-        share =
-            ((t_hi - t_lo) + kTentOverlapFloor * share + gap_share(lo, hi, ts.tent.g0, inv_span)) *
-            small_patch_falloff(tau_c, 0.5 * (lo + hi));
-      } else if (exact) {
+      if (exact) {
         const double a_lo = area_lo >= 0.0 ? area_lo : area_below(*st, lo - 2.0 * st->h);
         const double a_hi = area_below(*st, hi - 2.0 * st->h);
         area_lo = a_hi;
@@ -359,6 +357,48 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
     }
   }
   normalise_bins(offsets, bin_weight, nb);
+}
+
+// Tent triangle i's candidates in bins ka..kb: the weight of a bin is the importance times the
+// tent's mass in the bin's overlap with the exact range, with the floor and the gap share, times
+// the integrand's fall from the tent's mean tau (the path length's over the triangle, to first
+// order) to the bin's middle (small_patch_falloff). Done in chunks of kTentChunk bins, each in
+// three loops: the bins' overlaps and falls (which the compiler vectorizes), the tent's CDF at
+// their upper ends, then the weights, whose lower CDF is the previous bin's upper one. The same
+// expressions as one loop over the bins, so the same bits; BM_ConnectionSetup's median 244 ->
+// 224 us over seven alternating runs (docs/bench.md, "late night").
+void EllipsoidalConnection::tent_bins(std::size_t i, int ka, int kb, int k0, double inv_span,
+                                      double* bin_weight, double* bin_weight_all) {
+  const TriangleState& ts = m_tri[i];
+  const PathLengthRange& r = m_ranges[i];
+  const Tent& tent = ts.tent;
+  const double tau_c = (tent.g0 + tent.g1 + tent.g2) / 3.0;
+  if (ka > kb) return;
+  double cdf_lo = tent.cdf(std::max(std::max(0.0, m_t0 + ka * m_dt), r.min));
+  double lo[kTentChunk], hi[kTentChunk], len[kTentChunk], fall[kTentChunk], cdf_hi[kTentChunk];
+  for (int first = ka; first <= kb; first += kTentChunk) {
+    const int n = std::min(kTentChunk, kb - first + 1);
+    for (int m = 0; m < n; ++m) {
+      const int k = first + m;
+      const double tau0 = std::max(0.0, m_t0 + k * m_dt), tau1 = m_t0 + (k + 1) * m_dt;
+      lo[m] = std::max(tau0, r.min);
+      hi[m] = std::min(tau1, r.max);
+      len[m] = std::max(0.0, hi[m] - lo[m]);  // 0: touches the bin in one tau, no measure
+      fall[m] = small_patch_falloff(tau_c, 0.5 * (lo[m] + hi[m]));
+    }
+    for (int m = 0; m < n; ++m) cdf_hi[m] = tent.cdf(hi[m]);
+    for (int m = 0; m < n; ++m) {
+      const double share = ((cdf_hi[m] - cdf_lo) + kTentOverlapFloor * (len[m] * inv_span) +
+                            gap_share(lo[m], hi[m], tent.g0, inv_span)) *
+                           fall[m];
+      cdf_lo = cdf_hi[m];
+      const double w = len[m] > 0.0 ? ts.importance * share : 0.0;
+      const std::size_t b = std::size_t(first + m - k0);
+      m_cands[m_fill[b]++] = {std::uint32_t(i), -1, w, 0.0};
+      bin_weight[b] += w;
+      bin_weight_all[b] += w * ts.inv_visible_share;
+    }
+  }
 }
 
 // Candidates per bin from the candidates' bin spans, as a difference array (two updates per

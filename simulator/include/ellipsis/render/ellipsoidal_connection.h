@@ -289,6 +289,10 @@ class EllipsoidalConnection {
   void open_cluster(std::size_t c);
   void build_bins(std::uint32_t first, std::uint32_t end, int k0, int k1, std::uint32_t* offsets,
                   double* bin_weight, double* bin_weight_all);
+  // build_bins for a tent triangle, ka..kb its bins in the window, in chunks of kTentChunk.
+  static constexpr int kTentChunk = 16;
+  void tent_bins(std::size_t i, int ka, int kb, int k0, double inv_span, double* bin_weight,
+                 double* bin_weight_all);
   void normalise_bins(const std::uint32_t* offsets, const double* bin_weight, int nb);
   static void add_span(int k_first, int k_last, int k0, int k1, std::uint32_t* offsets);
   static void close_spans(std::uint32_t* offsets, int nb, std::uint32_t base);
