@@ -36,6 +36,8 @@ void check_tree(const PathLengthBvh& bvh) {
       for (uint32_t s = nd.offset; s < nd.offset + nd.count; ++s) {
         ++seen[bvh.order()[s]];
         const Box3 tb = Box3::of(bvh.slot_triangle(s));
+        // The slot's cross product is its triangle's, bit for bit.
+        ASSERT_TRUE(bvh.slot_cross(s) == bvh.slot_triangle(s).accurate_cross());
         ASSERT_TRUE((tb.lo.array() >= nd.box.lo.array()).all());
         ASSERT_TRUE((tb.hi.array() <= nd.box.hi.array()).all());
       }

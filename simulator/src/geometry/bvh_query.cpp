@@ -47,7 +47,7 @@ PathLengthRange PathLengthQuery::exact_slot_range(uint32_t slot) const {
   // The confocal sphere (f1 = f2) has a closed-form exact range, ~10x cheaper.
   const Triangle& t = m_bvh->slot_triangle(slot);
   return m_foci.h == 0.0 ? sphere_path_length_range(m_foci.f1, t)
-                         : path_length_range(m_foci.f1, m_foci.f2, t);
+                         : path_length_range(m_foci.f1, m_foci.f2, t, m_bvh->slot_cross(slot));
 }
 
 PathLengthRange PathLengthQuery::triangle_range(uint32_t id) const {

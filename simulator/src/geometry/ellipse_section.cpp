@@ -114,11 +114,17 @@ SectionSetup prepare_section(const Foci& foci, const Triangle& tri) {
   if (foci.h == 0.0)
     return prepare_sphere_section(foci, tri, sphere_section_frame(tri),
                                   sphere_path_length_range(foci.f1, tri));
+  return prepare_section(foci, tri, tri.accurate_cross());
+}
+
+SectionSetup prepare_section(const Foci& foci, const Triangle& tri, const Vec3& cr) {
+  if (foci.h == 0.0)
+    return prepare_sphere_section(foci, tri, sphere_section_frame(tri),
+                                  sphere_path_length_range(foci.f1, tri));
   SectionSetup s;
   // The spheroid (h > 0): the exact range as excess path length from the cancellation-free
   // Foci::excess, at the vertices for the max (L is convex), at the candidate minimisers for the
   // min. (The sphere's closed-form range is the closest point's, and its excess is L itself.)
-  const Vec3 cr = tri.accurate_cross();
   Vec3 m[5];
   const int count = path_length_minimisers(foci.f1, foci.f2, tri, cr, m);
   const double emax = std::max({foci.excess(tri.p0), foci.excess(tri.p1), foci.excess(tri.p2)});

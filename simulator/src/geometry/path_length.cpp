@@ -6,25 +6,31 @@
 
 namespace ellipsis {
 
+namespace {
+
+// The parameter t in [0, 1] of L's minimiser over the segment p + t d (l2 = |d|^2).
+double segment_minimiser(const Vec3& f1, const Vec3& f2, const Vec3& p, const Vec3& d, double l2) {
+  if (!(l2 > 0.0)) return 0.0;
+  // Unfolding: with t_i the foot parameters and r_i the distances of the foci from the line,
+  // the line minimiser is t* = (t1 r2 + t2 r1) / (r1 + r2); L is convex along the line, so the
+  // segment minimiser is t* clamped to [0, 1].
+  const double t1 = (f1 - p).dot(d) / l2;
+  const double t2 = (f2 - p).dot(d) / l2;
+  const double r1 = (f1 - p - t1 * d).norm();
+  const double r2 = (f2 - p - t2 * d).norm();
+  const double rs = r1 + r2;
+  double t = rs > 0.0 ? (t1 * r2 + t2 * r1) / rs : 0.5 * (t1 + t2);
+  if (!(t > 0.0)) t = 0.0;  // also maps NaN to 0
+  if (t > 1.0) t = 1.0;
+  return t;
+}
+
+}  // namespace
+
 double segment_path_length_min(const Vec3& f1, const Vec3& f2, const Vec3& p, const Vec3& q,
                                Vec3* argmin) {
   const Vec3 d = q - p;
-  const double l2 = d.squaredNorm();
-  double t = 0.0;
-  if (l2 > 0.0) {
-    // Unfolding: with t_i the foot parameters and r_i the distances of the foci from the line,
-    // the line minimiser is t* = (t1 r2 + t2 r1) / (r1 + r2); L is convex along the line, so the
-    // segment minimiser is t* clamped to [0, 1].
-    const double t1 = (f1 - p).dot(d) / l2;
-    const double t2 = (f2 - p).dot(d) / l2;
-    const double r1 = (f1 - p - t1 * d).norm();
-    const double r2 = (f2 - p - t2 * d).norm();
-    const double rs = r1 + r2;
-    t = rs > 0.0 ? (t1 * r2 + t2 * r1) / rs : 0.5 * (t1 + t2);
-    if (!(t > 0.0)) t = 0.0;  // also maps NaN to 0
-    if (t > 1.0) t = 1.0;
-  }
-  const Vec3 x = p + t * d;
+  const Vec3 x = p + segment_minimiser(f1, f2, p, d, d.squaredNorm()) * d;
   if (argmin) *argmin = x;
   return path_length(f1, f2, x);
 }
@@ -59,6 +65,21 @@ bool inside_triangle(const Triangle& tri, const Vec3& c, const Vec3& x) {
          c.dot((tri.p0 - tri.p2).cross(x - tri.p2)) >= 0.0;
 }
 
+// The plane minimiser(s) of path_length_minimisers that fall inside the triangle (c its
+// accurate_cross), into out[0..2); their count.
+int plane_minimisers(const Vec3& f1, const Vec3& f2, const Triangle& tri, const Vec3& c,
+                     Vec3 out[2]) {
+  const double cn = c.norm();
+  if (!(cn > 0.0)) return 0;
+  Vec3 x, alt;
+  bool has_alt = false;
+  plane_minimiser(f1, f2, tri.p0, c / cn, &x, &alt, &has_alt);
+  int count = 0;
+  if (inside_triangle(tri, c, x)) out[count++] = x;
+  if (has_alt && inside_triangle(tri, c, alt)) out[count++] = alt;
+  return count;
+}
+
 }  // namespace
 
 int path_length_minimisers(const Vec3& f1, const Vec3& f2, const Triangle& tri, Vec3 out[5]) {
@@ -67,31 +88,43 @@ int path_length_minimisers(const Vec3& f1, const Vec3& f2, const Triangle& tri, 
 
 int path_length_minimisers(const Vec3& f1, const Vec3& f2, const Triangle& tri, const Vec3& c,
                            Vec3 out[5]) {
-  segment_path_length_min(f1, f2, tri.p0, tri.p1, &out[0]);
-  segment_path_length_min(f1, f2, tri.p1, tri.p2, &out[1]);
-  segment_path_length_min(f1, f2, tri.p2, tri.p0, &out[2]);
-  int count = 3;
-  const double cn = c.norm();
-  if (cn > 0.0) {
-    const Vec3 n = c / cn;
-    Vec3 x, alt;
-    bool has_alt = false;
-    plane_minimiser(f1, f2, tri.p0, n, &x, &alt, &has_alt);
-    if (inside_triangle(tri, c, x)) out[count++] = x;
-    if (has_alt && inside_triangle(tri, c, alt)) out[count++] = alt;
+  // The edges' minimisers as segment_path_length_min finds them, without its evaluation of L.
+  const Vec3* p[3] = {&tri.p0, &tri.p1, &tri.p2};
+  for (int e = 0; e < 3; ++e) {
+    const Vec3 d = *p[(e + 1) % 3] - *p[e];
+    out[e] = *p[e] + segment_minimiser(f1, f2, *p[e], d, d.squaredNorm()) * d;
   }
-  return count;
+  return 3 + plane_minimisers(f1, f2, tri, c, out + 3);
 }
 
 PathLengthRange path_length_range(const Vec3& f1, const Vec3& f2, const Triangle& tri) {
+  return path_length_range(f1, f2, tri, tri.accurate_cross());
+}
+
+PathLengthRange path_length_range(const Vec3& f1, const Vec3& f2, const Triangle& tri,
+                                  const Vec3& cross) {
+  // The minimisers of path_length_minimisers, each evaluated once: an edge's minimiser at its
+  // start (t = 0: x = p exactly) or at its end (x == q) takes that vertex's value, the same
+  // number the evaluation would give. Far foci put most edge minimisers at a vertex.
+  const Vec3* p[3] = {&tri.p0, &tri.p1, &tri.p2};
+  const double v[3] = {path_length(f1, f2, tri.p0), path_length(f1, f2, tri.p1),
+                       path_length(f1, f2, tri.p2)};
   PathLengthRange r;
-  const double v0 = path_length(f1, f2, tri.p0);
-  const double v1 = path_length(f1, f2, tri.p1);
-  const double v2 = path_length(f1, f2, tri.p2);
-  r.max = std::max({v0, v1, v2});
-  Vec3 x[5];
-  const int count = path_length_minimisers(f1, f2, tri, x);
+  r.max = std::max({v[0], v[1], v[2]});
   double mn = r.max;
+  for (int e = 0; e < 3; ++e) {
+    const int b = (e + 1) % 3;
+    const Vec3 d = *p[b] - *p[e];
+    const double t = segment_minimiser(f1, f2, *p[e], d, d.squaredNorm());
+    if (t == 0.0) {
+      mn = std::min(mn, v[e]);
+      continue;
+    }
+    const Vec3 x = *p[e] + t * d;
+    mn = std::min(mn, x == *p[b] ? v[b] : path_length(f1, f2, x));
+  }
+  Vec3 x[2];
+  const int count = plane_minimisers(f1, f2, tri, cross, x);
   for (int i = 0; i < count; ++i) mn = std::min(mn, path_length(f1, f2, x[i]));
   r.min = mn;
   return r;

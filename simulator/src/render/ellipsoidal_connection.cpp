@@ -255,12 +255,15 @@ void EllipsoidalConnection::model_tau(std::size_t i) {
   // its loop and branches).
   const double lo = std::min(d[0], d[1]), hi = std::max(d[0], d[1]);
   const double mid = std::max(lo, d[2]);
-  ts.tent = Tent(std::min(lo, d[2]), std::min(mid, hi), std::max(mid, hi));
-  const Tent& tent = ts.tent;
-  ts.use_tent = tent.width() > 1e-9 * tent.g2 &&
-                tent.g0 - m_ranges[i].min <= kTentMinGap * tent.width() &&
+  const double g0 = std::min(lo, d[2]), g1 = std::min(mid, hi), g2 = std::max(mid, hi);
+  const double width = g2 - g0;
+  // The tent is built once, from its final vertices (its constructor divides twice).
+  ts.use_tent = width > 1e-9 * g2 && g0 - m_ranges[i].min <= kTentMinGap * width &&
                 small_against_foci(i, r1, r2);
-  if (!ts.use_tent) return;
+  if (!ts.use_tent) {
+    ts.tent = Tent(g0, g1, g2);
+    return;
+  }
   // The edges' midpoint deficits: the uniform share grows with the largest relative to the
   // tent's width, and the tent's middle vertex is lowered by kTentPeakShift x their sum.
   const auto& l2 = m_mesh.slot_edge_length2[slot];
@@ -272,8 +275,8 @@ void EllipsoidalConnection::model_tau(std::size_t i) {
     worst = std::max(worst, deficit);
     sum += deficit;
   }
-  ts.tent = Tent(tent.g0, std::max(tent.g0, tent.g1 - kTentPeakShift * sum), tent.g2);
-  ts.beta = std::clamp(kBetaGain * worst / tent.width(), kBetaMin, 1.0);
+  ts.tent = Tent(g0, std::max(g0, g1 - kTentPeakShift * sum), g2);
+  ts.beta = std::clamp(kBetaGain * worst / width, kBetaMin, 1.0);
 }
 
 void EllipsoidalConnection::build() {
@@ -465,7 +468,7 @@ const SectionSetup& EllipsoidalConnection::setup_of(std::size_t i) {
       m_setups.push_back(
           prepare_sphere_section(m_foci, tri, m_mesh.slot_sphere_frame[slot], m_ranges[i]));
     else
-      m_setups.push_back(prepare_section(m_foci, tri));
+      m_setups.push_back(prepare_section(m_foci, tri, m_mesh.bvh.slot_cross(slot)));
   }
   return m_setups[std::size_t(ts.setup)];
 }

@@ -38,6 +38,9 @@ class PathLengthBvh {
   // Leaf slot -> original id, and the triangles in leaf-slot order.
   const std::vector<uint32_t>& order() const { return m_order; }
   const Triangle& slot_triangle(uint32_t slot) const { return m_slot_triangles[slot]; }
+  // Its accurate_cross(), made once: the spheroid's exact range and section setup need it for
+  // every (foci, triangle), and its compensated products cost as much as the rest of a range.
+  const Vec3& slot_cross(uint32_t slot) const { return m_slot_cross[slot]; }
   Box3 bounds() const { return m_nodes.empty() ? Box3{} : m_nodes[0].box; }
   int depth() const { return m_depth; }
 
@@ -47,6 +50,7 @@ class PathLengthBvh {
 
   std::vector<Triangle> m_triangles;
   std::vector<Triangle> m_slot_triangles;
+  std::vector<Vec3> m_slot_cross;
   std::vector<uint32_t> m_order;
   std::vector<Node> m_nodes;
   int m_depth = 0;

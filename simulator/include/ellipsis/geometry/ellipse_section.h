@@ -65,6 +65,8 @@ struct SectionSetup {
 };
 
 SectionSetup prepare_section(const Foci& foci, const Triangle& tri);
+// The same with the triangle's accurate_cross() at hand (PathLengthBvh::slot_cross).
+SectionSetup prepare_section(const Foci& foci, const Triangle& tri, const Vec3& cross);
 
 // The part of a triangle's setup with a sphere (f1 = f2, the confocal case) that depends on the
 // triangle alone: on a sphere the section is a circle, so the frame can be any in-plane pair of

@@ -39,6 +39,9 @@ int path_length_minimisers(const Vec3& f1, const Vec3& f2, const Triangle& tri, 
 
 // Exact range of L over a (closed) triangle, degenerate ones included.
 PathLengthRange path_length_range(const Vec3& f1, const Vec3& f2, const Triangle& tri);
+// The same with the triangle's accurate_cross() already at hand (the same bits).
+PathLengthRange path_length_range(const Vec3& f1, const Vec3& f2, const Triangle& tri,
+                                  const Vec3& cross);
 
 // Exact range of L over a box (min over the six faces unless the segment f1-f2 meets the box).
 PathLengthRange path_length_range(const Vec3& f1, const Vec3& f2, const Box3& box);
