@@ -31,6 +31,8 @@ PathLengthBvh::PathLengthBvh(std::span<const Triangle> triangles)
   for (uint32_t s = 0; s < n; ++s) m_slot_triangles[s] = m_triangles[m_order[s]];
   m_slot_cross.resize(n);
   for (uint32_t s = 0; s < n; ++s) m_slot_cross[s] = m_slot_triangles[s].accurate_cross();
+  m_slot_diameter.resize(n);
+  for (uint32_t s = 0; s < n; ++s) m_slot_diameter[s] = m_slot_triangles[s].diameter();
 }
 
 PathLengthBvh PathLengthBvh::from_mesh(const std::vector<Vec3>& vertices,

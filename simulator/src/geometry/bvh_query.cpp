@@ -43,6 +43,18 @@ PathLengthRange PathLengthQuery::slot_range(uint32_t slot) {
   return m_slot_range[slot];
 }
 
+bool PathLengthQuery::may_meet(uint32_t slot, double lo, double hi) const {
+  if (m_foci.h == 0.0 || m_slot_epoch[slot] == m_epoch) return true;
+  const Triangle& t = m_bvh->slot_triangle(slot);
+  const Vec3 &f1 = m_foci.f1, &f2 = m_foci.f2;
+  const double v0 = path_length(f1, f2, t.p0), v1 = path_length(f1, f2, t.p1),
+               v2 = path_length(f1, f2, t.p2);
+  // The maximum is path_length_range's own (the same numbers), so this test is its test.
+  if (!(std::max({v0, v1, v2}) >= lo)) return false;
+  // The lower bound is lowered by the query's margin, far above the rounding of either side.
+  return std::min({v0, v1, v2}) - 2.0 * m_bvh->slot_diameter(slot) - m_margin <= hi;
+}
+
 PathLengthRange PathLengthQuery::exact_slot_range(uint32_t slot) const {
   // The confocal sphere (f1 = f2) has a closed-form exact range, ~10x cheaper.
   const Triangle& t = m_bvh->slot_triangle(slot);

@@ -41,6 +41,7 @@ class PathLengthBvh {
   // Its accurate_cross(), made once: the spheroid's exact range and section setup need it for
   // every (foci, triangle), and its compensated products cost as much as the rest of a range.
   const Vec3& slot_cross(uint32_t slot) const { return m_slot_cross[slot]; }
+  double slot_diameter(uint32_t slot) const { return m_slot_diameter[slot]; }  // its longest edge
   Box3 bounds() const { return m_nodes.empty() ? Box3{} : m_nodes[0].box; }
   int depth() const { return m_depth; }
 
@@ -51,6 +52,7 @@ class PathLengthBvh {
   std::vector<Triangle> m_triangles;
   std::vector<Triangle> m_slot_triangles;
   std::vector<Vec3> m_slot_cross;
+  std::vector<double> m_slot_diameter;
   std::vector<uint32_t> m_order;
   std::vector<Node> m_nodes;
   int m_depth = 0;

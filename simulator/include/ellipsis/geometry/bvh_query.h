@@ -59,6 +59,14 @@ class PathLengthQuery {
  private:
   PathLengthRange node_bounds(uint32_t node);
   PathLengthRange slot_range(uint32_t slot);
+  // False only where the exact range of the triangle in `slot` cannot meet [lo, hi]: on a
+  // spheroid whose range is not cached yet, its exact maximum (the vertices' largest L) below
+  // lo, or a lower bound of its minimum (the vertices' smallest L less twice the triangle's
+  // diameter: L is 2-Lipschitz, and every point of a triangle lies within its diameter of each
+  // vertex) above hi. About a third of the exact range's cost, which a narrow window (the
+  // single bins of the longer paths' densities) then saves for most triangles; the triangles
+  // kept are the same.
+  bool may_meet(uint32_t slot, double lo, double hi) const;
 
   const PathLengthBvh* m_bvh;
   Foci m_foci;
@@ -81,9 +89,12 @@ void PathLengthQuery::query_slots(double tau0, double tau1, std::vector<uint32_t
   const auto& nodes = m_bvh->nodes();
   if (nodes.empty() || m_epoch == 0) return;
   const double lo = tau0 - m_margin, hi = tau1 + m_margin;
-  const auto visit_leaf_slots = [&](uint32_t begin, uint32_t end) {
+  // `narrow`: the window is narrower than the root's bounds, so a triangle's vertices may
+  // already show that it misses the window (may_meet).
+  const auto visit_leaf_slots = [&](uint32_t begin, uint32_t end, bool narrow) {
     for (uint32_t s = begin; s < end; ++s) {
       if (!accept_slot(s)) continue;
+      if (narrow && !may_meet(s, lo, hi)) continue;
       const PathLengthRange r = slot_range(s);
       if (!r.meets(lo, hi)) continue;
       slots->push_back(s);
@@ -92,7 +103,7 @@ void PathLengthQuery::query_slots(double tau0, double tau1, std::vector<uint32_t
   };
   const PathLengthRange root = node_bounds(0);
   if (root.min >= lo && root.max <= hi) {
-    visit_leaf_slots(0, uint32_t(m_bvh->size()));
+    visit_leaf_slots(0, uint32_t(m_bvh->size()), false);
     return;
   }
   m_stack.clear();
@@ -107,7 +118,7 @@ void PathLengthQuery::query_slots(double tau0, double tau1, std::vector<uint32_t
       m_stack.push_back(ni + 1);
       continue;
     }
-    visit_leaf_slots(node.offset, node.offset + node.count);
+    visit_leaf_slots(node.offset, node.offset + node.count, true);
   }
 }
 
