@@ -111,10 +111,8 @@ SectionSetup prepare_sphere_section(const Foci& foci, const Triangle& tri,
 }
 
 SectionSetup prepare_section(const Foci& foci, const Triangle& tri) {
-  if (foci.h == 0.0)
-    return prepare_sphere_section(foci, tri, sphere_section_frame(tri),
-                                  sphere_path_length_range(foci.f1, tri));
-  return prepare_section(foci, tri, tri.accurate_cross());
+  // The sphere's setup makes its own frame and reads no cross product.
+  return prepare_section(foci, tri, foci.h == 0.0 ? Vec3(Vec3::Zero()) : tri.accurate_cross());
 }
 
 SectionSetup prepare_section(const Foci& foci, const Triangle& tri, const Vec3& cr) {
