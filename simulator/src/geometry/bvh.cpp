@@ -28,11 +28,13 @@ PathLengthBvh::PathLengthBvh(std::span<const Triangle> triangles)
   m_nodes.reserve(2 * (n / kLeafMax + 1));
   build(0, n, 1, boxes, centroids);
   m_slot_triangles.resize(n);
-  for (uint32_t s = 0; s < n; ++s) m_slot_triangles[s] = m_triangles[m_order[s]];
   m_slot_cross.resize(n);
-  for (uint32_t s = 0; s < n; ++s) m_slot_cross[s] = m_slot_triangles[s].accurate_cross();
   m_slot_diameter.resize(n);
-  for (uint32_t s = 0; s < n; ++s) m_slot_diameter[s] = m_slot_triangles[s].diameter();
+  for (uint32_t s = 0; s < n; ++s) {
+    m_slot_triangles[s] = m_triangles[m_order[s]];
+    m_slot_cross[s] = m_slot_triangles[s].accurate_cross();
+    m_slot_diameter[s] = m_slot_triangles[s].diameter();
+  }
 }
 
 PathLengthBvh PathLengthBvh::from_mesh(const std::vector<Vec3>& vertices,
