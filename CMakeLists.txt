@@ -15,6 +15,11 @@ endif()
 # (on the per-pair setup's hot loops that branch was ~8 % of the samples). IEEE sqrt is exactly
 # rounded either way: the results are the same bits.
 add_compile_options(-fno-math-errno)
+# Nor does it read the floating-point exception flags: with -ftrapping-math (GCC's default) a
+# comparison may not be evaluated where the source did not ask for it, so loops whose selects
+# compare doubles (the tent's CDF over a triangle's bins) stay scalar with a branch per select.
+# The arithmetic is the same IEEE operations, rounded the same: the same bits.
+add_compile_options(-fno-trapping-math)
 
 option(ELLIPSIS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ELLIPSIS_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)

@@ -268,6 +268,35 @@ TEST(PassSchedule, LongOneSampleTimingDoesNotHoldThePlanAtOne) {
   EXPECT_LE(ones(long_first), ones(truthful) + 1) << "segments planned at one sample";
 }
 
+// A last segment that runs late (its units 1.3x the cost the earlier ones measured, as when the
+// machine slows near the end): the first pass claims on past the budget, up to kDeadlineGrace of
+// it, so the segment's blocks keep their planned samples instead of the one-sample floor, and the
+// render ends within B (1 + kDeadlineGrace) plus a unit. 160 blocks (10 per segment), 0.5 ms + s
+// x 0.05 ms a unit, 1 thread, a 1 s budget: ~110 samples a unit, the last segment ~15 ms (1.5 %
+// of B) late, which a deadline at B cut (its last blocks at one sample: checked).
+TEST(PassSchedule, ALateLastSegmentFinishesWithinTheGrace) {
+  using Clock = std::chrono::steady_clock;
+  const std::size_t blocks = 10 * kSegments;
+  const double setup = 0.5e-3, per = 0.05e-3;
+  const PassLayout layout(blocks);
+  ThreadLimit one(1);
+  PassLimits limits;
+  limits.budget_seconds = 1.0;
+  const auto t0 = Clock::now();
+  const PassRecord r = run_passes(
+      blocks, limits, [&](long long s) { return double(blocks) * (setup + double(s) * per); },
+      [&](std::uint64_t, std::size_t b, long long s) {
+        const double t = setup + double(s) * per;
+        spin(layout.segment(b) == kSegments - 1 ? 1.3 * t : t);
+      });
+  const double took = std::chrono::duration<double>(Clock::now() - t0).count();
+  ASSERT_GE(r.samples.size(), kSegments);
+  EXPECT_GE(r.units, blocks);              // the first pass whole
+  EXPECT_GT(r.min_samples(), 50);          // no block at the floor
+  EXPECT_GT(took, limits.budget_seconds);  // it did run late
+  EXPECT_LE(took, limits.budget_seconds * (1.0 + kDeadlineGrace) + 0.01);
+}
+
 // One pass of 2^20 samples per bin would take hours; the budget still holds (the first pass, one
 // sample per bin, is far shorter than it). Bound: B + 10 %, plus 50 ms for the threads to see it.
 TEST(TimeBudget, HoldsWhenOnePassIsLongerThanTheBudget) {

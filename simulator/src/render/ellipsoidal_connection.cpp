@@ -147,22 +147,10 @@ double EllipsoidalConnection::Tent::inverse(double u) const {
 EllipsoidalConnection::EllipsoidalConnection(const ConnectionMesh& mesh)
     : m_mesh(mesh), m_query(mesh.bvh) {}
 
-// Culling (ellipsoidal_connection.h) of the triangle in `slot` for the current foci: the opaque
-// rule, f1 and f2 not strictly on one side of its plane; with BackFaces on a closed solid's face,
-// either focus not strictly on its outer side.
-bool EllipsoidalConnection::culled(std::uint32_t slot) const {
-  if (m_culling == Culling::None) return false;
-  const Vec3& n = m_mesh.slot_normal[slot];
-  const Vec3& p0 = m_mesh.bvh.slot_triangle(slot).p0;
-  const double h1 = n.dot(m_foci.f1 - p0), h2 = n.dot(m_foci.f2 - p0);
-  const int side = m_culling == Culling::BackFaces ? m_mesh.slot_side[slot] : 0;
-  if (side == 0) return !(h1 * h2 > 0.0);
-  return !(side * h1 > 0.0 && side * h2 > 0.0);
-}
-
 void EllipsoidalConnection::begin_window(const Vec3& f1, const Vec3& f2, double t0, double dt,
                                          int k0, int k1) {
   m_foci = Foci(f1, f2);
+  m_same_foci = f1 == f2;
   m_t0 = t0;
   m_dt = dt;
   m_k0 = k0;
@@ -235,8 +223,8 @@ bool EllipsoidalConnection::small_against_foci(std::size_t i, const std::array<d
   // The sphere's exact range is 2 x the closest distance (geometry/closest_point.h), so half its
   // minimum is that distance bit for bit (unless it was clamped to the maximum).
   const PathLengthRange& range = m_ranges[i];
-  const double near = f1 == f2 ? (range.min < range.max ? 0.5 * range.min : distance_to(f1, tri))
-                               : std::min(distance_to(f1, tri), distance_to(f2, tri));
+  const double near = m_same_foci ? (range.min < range.max ? 0.5 * range.min : distance_to(f1, tri))
+                                  : std::min(distance_to(f1, tri), distance_to(f2, tri));
   return diam < kTentSmall * near;
 }
 
@@ -247,7 +235,7 @@ void EllipsoidalConnection::model_tau(std::size_t i) {
   const Vec3 &f1 = m_foci.f1, &f2 = m_foci.f2;
   const std::array<double, 3> r1{(tri.p0 - f1).norm(), (tri.p1 - f1).norm(), (tri.p2 - f1).norm()};
   const std::array<double, 3> r2 =
-      f1 == f2
+      m_same_foci
           ? r1
           : std::array<double, 3>{(tri.p0 - f2).norm(), (tri.p1 - f2).norm(), (tri.p2 - f2).norm()};
   const std::array<double, 3> d{r1[0] + r2[0], r1[1] + r2[1], r1[2] + r2[2]};
@@ -271,7 +259,7 @@ void EllipsoidalConnection::model_tau(std::size_t i) {
   for (int e = 0; e < 3; ++e) {
     const int a = e, b = (e + 1) % 3;
     const double d1 = distance_deficit(l2[e], r1[a], r1[b]);
-    const double deficit = d1 + (f1 == f2 ? d1 : distance_deficit(l2[e], r2[a], r2[b]));
+    const double deficit = d1 + (m_same_foci ? d1 : distance_deficit(l2[e], r2[a], r2[b]));
     worst = std::max(worst, deficit);
     sum += deficit;
   }
@@ -354,12 +342,11 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
                 kOverlapFloor * share;
       }
       const double w = len > 0.0 ? ts.importance * share : 0.0;
-      m_cands[m_fill[std::size_t(k - k0)]++] = {i, -1, w, 0.0};
       bin_weight[k - k0] += w;
+      m_cands[m_fill[std::size_t(k - k0)]++] = {i, -1, w, bin_weight[k - k0]};
       bin_weight_all[k - k0] += w * ts.inv_visible_share;
     }
   }
-  normalise_bins(offsets, bin_weight, nb);
 }
 
 // Tent triangle i's candidates in bins ka..kb: the weight of a bin is the importance times the
@@ -374,7 +361,7 @@ void EllipsoidalConnection::tent_bins(std::size_t i, int ka, int kb, int k0, dou
                                       double* bin_weight, double* bin_weight_all) {
   const TriangleState& ts = m_tri[i];
   const PathLengthRange& r = m_ranges[i];
-  const Tent& tent = ts.tent;
+  const Tent tent = ts.tent;  // a copy: the loops' stores cannot alias it, so they vectorize
   const double tau_c = (tent.g0 + tent.g1 + tent.g2) / 3.0;
   if (ka > kb) return;
   double cdf_lo = tent.cdf(std::max(std::max(0.0, m_t0 + ka * m_dt), r.min));
@@ -389,7 +376,15 @@ void EllipsoidalConnection::tent_bins(std::size_t i, int ka, int kb, int k0, dou
       len[m] = std::max(0.0, hi[m] - lo[m]);  // 0: touches the bin in one tau, no measure
       fall[m] = small_patch_falloff(tau_c, 0.5 * (lo[m] + hi[m]));
     }
-    for (int m = 0; m < n; ++m) cdf_hi[m] = tent.cdf(hi[m]);
+    for (int m = 0; m < n; ++m) {
+      // Tent::cdf with its ends as clamps (the same values), which leaves selects the compiler
+      // vectorizes.
+      const double t = hi[m], tl = std::max(t, tent.g0), th = std::min(t, tent.g2);
+      const double rise = (tl - tent.g0) * (tl - tent.g0) * tent.r0;
+      const double descent = 1.0 - (tent.g2 - th) * (tent.g2 - th) * tent.r1;
+      const double v = t < tent.g1 ? rise : descent;
+      cdf_hi[m] = t <= tent.g0 ? 0.0 : v;
+    }
     for (int m = 0; m < n; ++m) {
       const double share = ((cdf_hi[m] - cdf_lo) + kTentOverlapFloor * (len[m] * inv_span) +
                             gap_share(lo[m], hi[m], tent.g0, inv_span)) *
@@ -397,8 +392,8 @@ void EllipsoidalConnection::tent_bins(std::size_t i, int ka, int kb, int k0, dou
       cdf_lo = cdf_hi[m];
       const double w = len[m] > 0.0 ? ts.importance * share : 0.0;
       const std::size_t b = std::size_t(first + m - k0);
-      m_cands[m_fill[b]++] = {std::uint32_t(i), -1, w, 0.0};
       bin_weight[b] += w;
+      m_cands[m_fill[b]++] = {std::uint32_t(i), -1, w, bin_weight[b]};
       bin_weight_all[b] += w * ts.inv_visible_share;
     }
   }
@@ -420,28 +415,6 @@ void EllipsoidalConnection::close_spans(std::uint32_t* offsets, int nb, std::uin
   for (int k = 1; k < nb; ++k) offsets[k + 1] += offsets[k];  // the counts per bin
   offsets[0] = base;
   for (int k = 0; k < nb; ++k) offsets[k + 1] += offsets[k];
-}
-
-// Pick probabilities p_j = w_j / sum w and their running sums. Candidates with w_j = 0 (a
-// single-tau touch) are never picked: the last one with p_j > 0 closes the CDF at exactly 1.
-void EllipsoidalConnection::normalise_bins(const std::uint32_t* offsets, const double* bin_weight,
-                                           int nb) {
-  for (int k = 0; k < nb; ++k) {
-    const double wsum = bin_weight[k];
-    if (!(wsum > 0.0)) continue;
-    const double inv = 1.0 / wsum;
-    double cdf = 0.0;
-    const std::uint32_t c0 = offsets[k], c1 = offsets[k + 1];
-    std::uint32_t last = c0;
-    for (std::uint32_t j = c0; j < c1; ++j) {
-      Candidate& c = m_cands[j];
-      c.p *= inv;
-      cdf += c.p;
-      c.cdf = cdf;
-      if (c.p > 0.0) last = j;
-    }
-    for (std::uint32_t j = last; j < c1; ++j) m_cands[j].cdf = 1.0;
-  }
 }
 
 double EllipsoidalConnection::bin_weight(int k) const {
@@ -507,20 +480,30 @@ bool EllipsoidalConnection::sample(int k, double u, double u_arc, ConnectionSamp
   return sample_triangle(bin_begin(k), bin_end(k), k, u, u_arc, 1.0, out);
 }
 
-// The candidate of [c0, c1) (c0 < c1) whose CDF interval holds u.
+// The candidate of [c0, c1) (c0 < c1) whose running-sum interval holds t.
 // std::upper_bound over [c0, c1 - 1) in its branch-free form (the halving steps select with a
-// conditional move; the comparisons depend on u, and their branches mispredicted): the first
-// candidate whose CDF exceeds u, or the last one.
-std::uint32_t EllipsoidalConnection::pick(std::uint32_t c0, std::uint32_t c1, double u) const {
+// conditional move; the comparisons depend on t, and their branches mispredicted): the first
+// candidate whose running sum exceeds t, or the last one.
+std::uint32_t EllipsoidalConnection::pick(std::uint32_t c0, std::uint32_t c1, double t) const {
   const Candidate* base = m_cands.data() + c0;
   std::uint32_t len = c1 - 1 - c0;
   if (len == 0) return c0;
   while (len > 1) {
     const std::uint32_t half = len / 2;
-    base = u < base[half].cdf ? base : base + half;
+    base = t < base[half].cdf ? base : base + half;
     len -= half;
   }
-  return std::uint32_t(base - m_cands.data()) + (u < base->cdf ? 0u : 1u);
+  return std::uint32_t(base - m_cands.data()) + (t < base->cdf ? 0u : 1u);
+}
+
+// u in [0, 1) over a list ending at c1 (not empty) as a running-sum target below the list's total
+// (*total: the last candidate's running sum, the bin's weight). The choice is u's candidate
+// under the normalised CDF; scaling the target instead of every candidate leaves the build
+// without a normalising pass (~4 % of a 1-sample bunny render). A product u x total rounded up to
+// the total is taken just below it: the last candidate of positive weight still holds it.
+double EllipsoidalConnection::pick_target(std::uint32_t c1, double u, double* total) const {
+  *total = m_cands[c1 - 1].cdf;
+  return std::min(u * *total, std::nextafter(*total, 0.0));
 }
 
 // One sample among the candidates [c0, c1) of bin k, u in [0, 1) over their CDF; p_outer is the
@@ -528,7 +511,9 @@ std::uint32_t EllipsoidalConnection::pick(std::uint32_t c0, std::uint32_t c1, do
 bool EllipsoidalConnection::sample_triangle(std::uint32_t c0, std::uint32_t c1, int k, double u,
                                             double u_arc, double p_outer, ConnectionSample* out) {
   if (c0 == c1) return false;
-  const std::uint32_t j = pick(c0, c1, u);
+  double total = 0.0;
+  const double t = pick_target(c1, u, &total);
+  const std::uint32_t j = pick(c0, c1, t);
   const Candidate& c = m_cands[j];
   if (!(c.p > 0.0))
     return false;  // a list whose weights are all 0 (a cluster's bin it only touches)
@@ -536,7 +521,7 @@ bool EllipsoidalConnection::sample_triangle(std::uint32_t c0, std::uint32_t c1, 
   Overlap o = overlap(c.index, k);
   apply_rate_model(j, &o);
   const double c_lo = j > c0 ? m_cands[j - 1].cdf : 0.0;
-  const double v = std::clamp((u - c_lo) / c.p, 0.0, 1.0);
+  const double v = std::clamp((t - c_lo) / c.p, 0.0, 1.0);
   const double beta = o.beta;
   // tau from the density pdf_tau: the measured rates (their uniform share built in, beta = 0),
   // or the mixture beta * uniform + (1 - beta) * tent, restricted to the overlap. (Inverting the
@@ -559,7 +544,7 @@ bool EllipsoidalConnection::sample_triangle(std::uint32_t c0, std::uint32_t c1, 
   out->x = smp.x;
   out->triangle = triangle(c.index);
   out->tau = tau;
-  out->inv_pdf = smp.weight() / (p_outer * c.p * ptau);
+  out->inv_pdf = smp.weight() / (p_outer * (c.p / total) * ptau);
   return true;
 }
 
@@ -583,7 +568,8 @@ double EllipsoidalConnection::pdf(int k, std::uint32_t id, const Vec3& x) {
       inside |= ArcSet::wrap(phi - sec.arcs.arcs[a].start) <= sec.arcs.arcs[a].length;
     const double m = sec.measure(phi);
     if (!inside || !(m > 0.0)) return 0.0;
-    return c.p * pdf_tau(m_tri[c.index], o, tau) / (sec.total_angle() * m);
+    const double p = c.p / m_cands[bin_end(k) - 1].cdf;  // its probability in the bin
+    return p * pdf_tau(m_tri[c.index], o, tau) / (sec.total_angle() * m);
   }
   return 0.0;
 }

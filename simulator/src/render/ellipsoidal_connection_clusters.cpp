@@ -259,12 +259,12 @@ void EllipsoidalConnection::build_cluster_choices() {
           (kClusterUniformShare * len * inv_span + (1.0 - kClusterUniformShare) * (c_hi - c_lo)) *
           small_patch_falloff(m_cluster_tau[i][0], 0.5 * (lo + hi));
       const double w = len > 0.0 ? m_cluster_importance[i] * share : 0.0;
-      m_cands[m_fill[std::size_t(k - m_k0)]++] = {std::uint32_t(i), -1, w, 0.0};
       m_bin_weight[std::size_t(k - m_k0)] += w;
+      m_cands[m_fill[std::size_t(k - m_k0)]++] = {std::uint32_t(i), -1, w,
+                                                  m_bin_weight[std::size_t(k - m_k0)]};
       m_bin_weight_all[std::size_t(k - m_k0)] += w * m_cluster_inv_share[i];
     }
   }
-  normalise_bins(m_bin_cands.data(), m_bin_weight.data(), nb);
 }
 
 // Cluster c's triangles that can reach the window, with the caller's importance and their tau
@@ -304,18 +304,20 @@ void EllipsoidalConnection::add_triangle(std::uint32_t slot, const PathLengthRan
 bool EllipsoidalConnection::sample_clustered(int k, double u, double u_arc, ConnectionSample* out) {
   const std::uint32_t c0 = bin_begin(k), c1 = bin_end(k);
   if (c0 == c1) return false;
-  const std::uint32_t j = pick(c0, c1, u);
+  double total = 0.0;
+  const double t = pick_target(c1, u, &total);
+  const std::uint32_t j = pick(c0, c1, t);
   // Copies: opening the cluster appends to m_cands.
-  const double p = m_cands[j].p, c_lo = j > c0 ? m_cands[j - 1].cdf : 0.0;
+  const double w = m_cands[j].p, c_lo = j > c0 ? m_cands[j - 1].cdf : 0.0;
   const std::size_t c = m_cands[j].index;
-  if (!(p > 0.0)) return false;
+  if (!(w > 0.0)) return false;
   if (m_cluster_state[c].bins < 0) open_cluster(c);
   const ClusterState& st = m_cluster_state[c];
   if (k < st.k_first || k > st.k_last) return false;
   const std::size_t at = std::size_t(st.bins) + std::size_t(k - st.k_first);
   // The number that picked the cluster, stretched over the cluster's own choice.
-  const double v = std::clamp((u - c_lo) / p, 0.0, std::nextafter(1.0, 0.0));
-  return sample_triangle(m_open_bins[at], m_open_bins[at + 1], k, v, u_arc, p, out);
+  const double v = std::clamp((t - c_lo) / w, 0.0, std::nextafter(1.0, 0.0));
+  return sample_triangle(m_open_bins[at], m_open_bins[at + 1], k, v, u_arc, w / total, out);
 }
 
 }  // namespace ellipsis

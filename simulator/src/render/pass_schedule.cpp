@@ -248,8 +248,13 @@ PassRecord run_passes(std::size_t blocks, const PassLimits& limits,
     return rec;
   }
   const auto t0 = Clock::now();
-  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(limits.budget_seconds));
+  const auto at = [t0](double seconds) {
+    return t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  };
+  // The first pass claims on until kDeadlineGrace past the budget (every pair's estimate rests
+  // on it); the passes after it stop at the budget.
+  const Clock::time_point deadline = at(limits.budget_seconds),
+                          first_deadline = at(limits.budget_seconds * (1.0 + kDeadlineGrace));
   // The pilot's measured slope (setup_bound; 0 with a carried cost).
   double slope = 0.0;
   UnitCost cost = limits.model && limits.model->per_sample > 0.0
@@ -268,8 +273,9 @@ PassRecord run_passes(std::size_t blocks, const PassLimits& limits,
     if (s < 1) break;
     rec.samples.push_back(s);
     const auto ts = Clock::now();
-    const std::size_t done =
-        run_positions(layout, begin, begin + n, pass, s, &deadline, unit) - begin;
+    const std::size_t done = run_positions(layout, begin, begin + n, pass, s,
+                                           pass == 0 ? &first_deadline : &deadline, unit) -
+                             begin;
     rec.units += done;
     if (done < n) {
       if (pass == 0) run_floor(layout, begin + done, unit);

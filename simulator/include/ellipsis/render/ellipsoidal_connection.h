@@ -174,7 +174,7 @@ class EllipsoidalConnection {
   std::uint32_t cluster(std::size_t i) const { return m_cluster_ids[i]; }
   bool clustered() const { return m_clustered; }
 
-  // Step 2: the candidates of every bin and their pick probabilities.
+  // Step 2: the candidates of every bin and their pick weights.
   void build();
   int first_bin() const { return m_k0; }
   int last_bin() const { return m_k1; }
@@ -211,8 +211,8 @@ class EllipsoidalConnection {
         : index(i), rates(r), p(weight), cdf(c) {}
     std::uint32_t index;  // into m_slots
     std::int32_t rates;   // its measured-rate nodes in m_rates, once picked (-1: none yet)
-    double p;             // pick weight, then its probability in the bin
-    double cdf;           // cumulative probability up to and including it
+    double p;             // pick weight (its probability: p over the bin's total)
+    double cdf;           // running sum of the bin's weights up to and including it
   };
   // The part of bin k inside candidate i's path-length range, and its tent mass there.
   struct Overlap {
@@ -277,9 +277,23 @@ class EllipsoidalConnection {
                           const std::array<double, 3>& r2) const;
   void set_triangle_importance(std::size_t i, double importance, bool fine_model,
                                double visible_share);
-  bool culled(std::uint32_t slot) const;
+  // Inline: the query tests every triangle it reaches (~4,000 per bunny pair), and the call cost
+  // as much as the test.
+  [[gnu::always_inline]] bool culled(std::uint32_t slot) const {
+    // Culling (above) of the triangle in `slot` for the current foci: the opaque rule, f1 and f2
+    // not strictly on one side of its plane; with BackFaces on a closed solid's face, either
+    // focus not strictly on its outer side. With f1 = f2 the two heights are the same bits.
+    if (m_culling == Culling::None) return false;
+    const Vec3& n = m_mesh.slot_normal[slot];
+    const Vec3& p0 = m_mesh.bvh.slot_triangle(slot).p0;
+    const double h1 = n.dot(m_foci.f1 - p0), h2 = m_same_foci ? h1 : n.dot(m_foci.f2 - p0);
+    const int side = m_culling == Culling::BackFaces ? m_mesh.slot_side[slot] : 0;
+    if (side == 0) return !(h1 * h2 > 0.0);
+    return !(side * h1 > 0.0 && side * h2 > 0.0);
+  }
   bool cluster_culled(const ConnectionMesh::Cluster& cl) const;
-  std::uint32_t pick(std::uint32_t c0, std::uint32_t c1, double u) const;
+  std::uint32_t pick(std::uint32_t c0, std::uint32_t c1, double t) const;
+  double pick_target(std::uint32_t c1, double u, double* total) const;
   struct ClusterState {
     std::int32_t bins = -1;  // once open: its per-bin offsets in m_open_bins (k_first..k_last+1)
     int k_first = 0, k_last = -1;
@@ -293,7 +307,6 @@ class EllipsoidalConnection {
   static constexpr int kTentChunk = 16;
   void tent_bins(std::size_t i, int ka, int kb, int k0, double inv_span, double* bin_weight,
                  double* bin_weight_all);
-  void normalise_bins(const std::uint32_t* offsets, const double* bin_weight, int nb);
   static void add_span(int k_first, int k_last, int k0, int k1, std::uint32_t* offsets);
   static void close_spans(std::uint32_t* offsets, int nb, std::uint32_t base);
   bool sample_triangle(std::uint32_t c0, std::uint32_t c1, int k, double u, double u_arc,
@@ -317,6 +330,7 @@ class EllipsoidalConnection {
   const ConnectionMesh& m_mesh;
   PathLengthQuery m_query;
   Foci m_foci;
+  bool m_same_foci = false;  // f1 == f2 (confocal)
   double m_t0 = 0, m_dt = 1;
   int m_k0 = 0, m_k1 = -1;
   std::vector<std::uint32_t> m_slots;     // BVH leaf slots of the triangles reaching the window

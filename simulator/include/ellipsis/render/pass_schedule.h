@@ -21,9 +21,10 @@
 // unit less the pilot's measured slope times their samples: a pilot timing that caught a stall,
 // or a 1-sample timing long in both runs, is not believed). So the first segment is planned
 // by the pilot and the later ones correct it. Time left after pass 0 goes to a further pass fitted
-// the same way, while at least one sample fits. Claiming stops at B; blocks that pass 0 did not
-// reach then get one sample each (the floor of any budget: every pair is estimated), so a render
-// ends within one unit of B plus, when the plan was far off, that floor for the blocks left.
+// the same way, while at least one sample fits. Claiming stops at B, in pass 0 at B (1 +
+// kDeadlineGrace); blocks that pass 0 did not reach then get one sample each (the floor of any
+// budget: every pair is estimated), so a render ends within one unit of B (1 + kDeadlineGrace)
+// plus, when the plan was far off, that floor for the blocks left.
 // render.samples does not limit a budget.
 //
 // Each block is normalised by its own sample total, so every pair's estimate is the
@@ -90,6 +91,15 @@ inline constexpr long long kPilotSamples = 8;
 inline constexpr int kPilotRuns = 2;
 inline constexpr double kPilotShare = 0.05;
 inline constexpr double kFill = 0.95;
+// How far past the budget the first pass's segments may still claim units (a share of the
+// budget). A segment planned to end within kFill of the time left can still run late when the
+// machine slows (this project's 2-core VM changes speed by up to 1.5x within minutes), and a
+// segment cut at the budget leaves its unreached blocks at the one-sample floor: on the bunny,
+// where a segment is 1/16 of the pairs, a 10.6 s budget cut in its last segment had 1.13x the
+// error of one pass of its length. Claiming on for 3 % more turns most such cuts into an overrun
+// of a fraction of one segment; a pass further off its plan still ends at the floor, within
+// B + 10 %.
+inline constexpr double kDeadlineGrace = 0.03;
 
 // The most samples (>= 0) for which `units` more units are predicted to end within kFill x
 // seconds_left.
