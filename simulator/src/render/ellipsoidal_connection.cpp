@@ -361,7 +361,10 @@ void EllipsoidalConnection::tent_bins(std::size_t i, int ka, int kb, int k0, dou
                                       double* bin_weight, double* bin_weight_all) {
   const TriangleState& ts = m_tri[i];
   const PathLengthRange& r = m_ranges[i];
-  const Tent tent = ts.tent;  // a copy: the loops' stores cannot alias it, so they vectorize
+  // A copy: the weights' loop stores through m_cands and the bin sums, which the compiler cannot
+  // tell from the triangle's state, so it reloaded the tent after every store (0.5 % of the
+  // bunny's 1-sample pass).
+  const Tent tent = ts.tent;
   const double tau_c = (tent.g0 + tent.g1 + tent.g2) / 3.0;
   if (ka > kb) return;
   double cdf_lo = tent.cdf(std::max(std::max(0.0, m_t0 + ka * m_dt), r.min));
