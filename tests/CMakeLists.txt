@@ -15,9 +15,10 @@ set(ELLIPSIS_SLOW_TESTS
     "EvaluateDataset.*"                                # renders and evaluates a dataset (~10 s)
     "Ellipsoidal.AllocationAndVisibilityGuide*"        # statistical: many independent renders
     "Ellipsoidal.AgreesWithPathtraceOnTheBunny"        # statistical: two estimators agree
-    "Ellipsoidal.SubdividedMeshKeepsTheMean"           # statistical: 44 renders, 58,784 triangles
+    "Ellipsoidal.SubdividedMeshKeepsTheMean"           # statistical: 56 renders, 58,784 triangles
     "EllipsoidalClusters.AgreeWithTheOneLevelChoicePerBin" # statistical: 160 renders
     "Ellipsoidal.OneSamplePass*"                       # statistical: 192 renders
+    "Ellipsoidal.RouletteKeepsTheMean"                 # statistical: 192 renders
     "TimeBudget.HoldsWhenOnePassIsLongerThanTheBudget" # a 1 s budget, timed
     "TimeBudget.PartialLastPassIsUnbiased"             # statistical: 32 renders
     "SensorFit.*"                                      # per-scan-point fits (~5-10 s each)

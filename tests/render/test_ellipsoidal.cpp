@@ -141,7 +141,10 @@ TEST(Ellipsoidal, AgreesWithPathtraceOnTheBunny) {
 // render.cluster_above 32768, so the two-level choice) has the same transient as the 3674-triangle
 // bunny (the one-level choice): two independent estimators of one integral. The fine one gets
 // 32 seeds: its late bins are skewed (a few samples at twice the median), and 12 seeds
-// underestimated such a bin's standard error (z = 5.4 where 80 seeds give 0.9).
+// underestimated such a bin's standard error (z = 5.4 where 80 seeds give 0.9). The coarse one
+// 24: with render.roulette its first 12 seeds all missed a rare pick in point 0's bin 14 (their
+// se 1.8e-7, four groups of 12 give 0.2-1.4e-6, and the 48 seeds' mean is that of the roulette
+// turned off, 1.92 against 1.90e-5, se 0.06e-5).
 TEST(Ellipsoidal, SubdividedMeshKeepsTheMean) {
   const RenderConfig coarse =
       parse(low_res_bunny(2, "method: ellipsoidal, samples: 16"), ELLIPSIS_SOURCE_DIR);
@@ -151,7 +154,7 @@ TEST(Ellipsoidal, SubdividedMeshKeepsTheMean) {
   const RenderConfig fine = parse(fine_text, ELLIPSIS_SOURCE_DIR);
   ASSERT_EQ(fine.objects.at(0).tessellation, 2);
   for (int point = 0; point < 4; point += 3) {
-    const BinStats a = replicate(coarse, 12, point), b = replicate(fine, 32, point);
+    const BinStats a = replicate(coarse, 24, point), b = replicate(fine, 32, point);
     expect_same_mean(a, b, "point " + std::to_string(point));
   }
 }
@@ -235,6 +238,28 @@ TEST(Ellipsoidal, OneSamplePassSplitsSamplesAcrossPairsAndKeepsTheMean) {
   std::printf("one sample: seed-pair rel L2 split %.4f, uniform %.4f\n", e_split.rel_l2,
               e_uniform.rel_l2);
   EXPECT_LT(e_split.rel_l2, 0.85 * e_uniform.rel_l2);
+}
+
+// render.roulette (EllipsoidalConnection::set_roulette) only decides which of a scan point's
+// least important triangles take part, and weighs the kept ones up by their keep probability:
+// the means are those without it, confocal and with a laser apart from the sensor, at a share
+// (roulette / samples = 2 x the mean importance) where most triangles are rouletted.
+TEST(Ellipsoidal, RouletteKeepsTheMean) {
+  for (const std::string capture : {"",
+                                    "capture: {mode: single, grid: [6, 6], extent: [0.6, 0.6],"
+                                    " laser_position: [0.2, 0.1, 0]}\n"}) {
+    const auto config = [&capture](const std::string& roulette) {
+      std::string text = low_res_bunny(6, "method: ellipsoidal, samples: 2, roulette: " + roulette);
+      if (!capture.empty())
+        text.replace(text.find("capture:"), text.find("time:") - text.find("capture:"), capture);
+      return parse(text, ELLIPSIS_SOURCE_DIR);
+    };
+    const RenderConfig with = config("4"), without = config("0");
+    for (int point : {0, 14}) {
+      const BinStats a = replicate(with, 24, point), b = replicate(without, 24, point);
+      expect_same_mean(a, b, capture + "point " + std::to_string(point));
+    }
+  }
 }
 
 TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {

@@ -172,6 +172,7 @@ class EllipsoidalEstimator final : public Estimator {
     m_allocation = ellipsoidal_options(config).allocation;
     m_clustered = (long long)n > ellipsoidal_options(config).cluster_above;
     m_pair_allocation = ellipsoidal_options(config).pair_allocation;
+    m_roulette = m_clustered ? 0.0 : ellipsoidal_options(config).roulette;
     // The guides are built from rays whenever occlusion is possible, also under the convex
     // shortcut, so the shortcuts change no random decision (tests compare them sample for
     // sample). A planar scene needs none: every centroid is visible, the weights would all be 1.
@@ -222,7 +223,8 @@ class EllipsoidalEstimator final : public Estimator {
       double* row = rows + j * stride;
       if (m_min_order <= 3) {
         Pcg32 rng = streams.for_pair(block.first_pair + j);
-        render_pair(block.first_pair + j, samples, rng, row);
+        Pcg32 choice = streams.for_choice(block.first_pair + j);
+        render_pair(block.first_pair + j, samples, rng, choice, row);
       }
       if (m_paths) m_paths->render_pair(block.first_pair + j, samples, streams, row);
     }
@@ -230,7 +232,9 @@ class EllipsoidalEstimator final : public Estimator {
 
  private:
   // Builds the connection's choice for `pair` into conn; false when its scene reaches no bin.
-  bool setup_pair(EllipsoidalConnection& conn, std::size_t pair) const {
+  // roulette_share, roulette_u: EllipsoidalConnection::set_roulette's (0: off).
+  bool setup_pair(EllipsoidalConnection& conn, std::size_t pair, double roulette_share = 0.0,
+                  double roulette_u = 0.0) const {
     if (m_scene.triangle_count() == 0) return false;
     const std::size_t li = m_geometry.laser_of_pair(pair), si = m_geometry.sensor_of_pair(pair);
     const WallSpot& l = m_geometry.lasers.spots[li];
@@ -291,7 +295,8 @@ class EllipsoidalEstimator final : public Estimator {
       return TriangleImportance{r.area * proxy(r.centroid, r.albedo, l, s, cosines) * ws * wl, true,
                                 ws * wl};
     };
-    build_choice(conn, l, s, t0, dt, k0, k1, importance_of, cluster_importance_of);
+    build_choice(conn, l, s, t0, dt, k0, k1, importance_of, cluster_importance_of, roulette_share,
+                 roulette_u);
     return true;
   }
 
@@ -350,10 +355,16 @@ class EllipsoidalEstimator final : public Estimator {
     }
   }
 
-  void render_pair(std::size_t pair, long long samples, Pcg32& rng, double* row) const {
+  // rng: the pair's samples; choice: its choice's own decisions (RandomStreams::for_choice).
+  void render_pair(std::size_t pair, long long samples, Pcg32& rng, Pcg32& choice,
+                   double* row) const {
     Scratch& sc = m_scratch.local();
     EllipsoidalConnection& conn = sc.connection;
-    if (!setup_pair(conn, pair)) return;
+    // render.roulette over the pass's samples per bin: its added variance, which the bin's
+    // samples do not average, stays a small share of theirs (docs/rendering.md, "Roulette").
+    const double roulette_share = m_roulette / double(std::max(samples, 1LL));
+    const double roulette_u = roulette_share > 0.0 ? choice.next_double() : 0.0;
+    if (!setup_pair(conn, pair, roulette_share, roulette_u)) return;
     const WallSpot& l = m_geometry.lasers.spots[m_geometry.laser_of_pair(pair)];
     const WallSpot& s = m_geometry.sensors.spots[m_geometry.sensor_of_pair(pair)];
     const bool one_leg = l.p == s.p;
@@ -433,7 +444,8 @@ class EllipsoidalEstimator final : public Estimator {
   template <class ImportanceOf, class ClusterImportanceOf>
   void build_choice(EllipsoidalConnection& conn, const WallSpot& l, const WallSpot& s, double t0,
                     double dt, int k0, int k1, const ImportanceOf& importance_of,
-                    const ClusterImportanceOf& cluster_importance_of) const {
+                    const ClusterImportanceOf& cluster_importance_of, double roulette_share,
+                    double roulette_u) const {
     // The opaque rule holds for the whole plane: l and s on opposite sides, no contribution;
     // neither has a closed solid's face with l or s behind it (the back-face rule above; its
     // sides are all 0 where it is off). Tested in the query, before the exact range: the
@@ -447,6 +459,7 @@ class EllipsoidalEstimator final : public Estimator {
       }
     } else {
       const std::size_t nt = conn.query(l.p, s.p, t0, dt, k0, k1, Culling::BackFaces);
+      conn.set_roulette(roulette_share, roulette_u);
       for (std::size_t i = 0; i < nt; ++i) {
         const TriangleImportance r = importance_of(conn.slot(i));
         conn.set_importance(i, r.importance, r.fine_model, r.visible_share);
@@ -550,6 +563,7 @@ class EllipsoidalEstimator final : public Estimator {
   EllipsoidalOptions::Allocation m_allocation = EllipsoidalOptions::Allocation::Deviation;
   bool m_clustered = false;       // render.cluster_above: the two-level choice
   bool m_pair_allocation = true;  // render.pair_allocation
+  double m_roulette = 0.0;        // render.roulette (0 with clusters)
   double m_weight_per_bin = 0.0;  // its reference (0: off)
   // In the BVH's leaf order; the laser guide only for l != s.
   VisibilityGuide m_sensor_guide, m_laser_guide;

@@ -161,6 +161,7 @@ void EllipsoidalConnection::begin_window(const Vec3& f1, const Vec3& f2, double 
   m_ranges.clear();
   m_tri.clear();
   m_clustered = false;
+  m_roulette_share = 0.0;
   if (k0 <= k1) m_query.set_foci(f1, f2);
 }
 
@@ -199,12 +200,56 @@ void EllipsoidalConnection::set_triangle_importance(std::size_t i, double import
   TriangleState& ts = m_tri[i];
   ts.importance = importance;
   ts.inv_visible_share = visible_share > 0.0 ? 1.0 / visible_share : 1.0;
+  ts.fine_model = fine_model;
+  // With the roulette the tau model waits for build(): only the kept triangles need it.
+  if (!(m_roulette_share > 0.0 && !m_clustered)) model_triangle(i);
+}
+
+void EllipsoidalConnection::model_triangle(std::size_t i) {
+  TriangleState& ts = m_tri[i];
   ts.use_tent = false;
   ts.rate_model = false;
   ts.beta = 1.0;
-  if (!(fine_model && importance > 0.0 && ts.k_first <= ts.k_last)) return;
+  if (!(ts.fine_model && ts.importance > 0.0 && ts.k_first <= ts.k_last)) return;
   model_tau(i);
   ts.rate_model = !ts.use_tent || ts.beta > kRateBeta;
+}
+
+void EllipsoidalConnection::set_roulette(double share, double u) {
+  m_roulette_share = std::max(0.0, share);
+  m_roulette_u = u;
+}
+
+// set_roulette's draw: the running sum of the keep probabilities q in query order, offset by u,
+// keeps a triangle where it passes an integer (systematic sampling: probability exactly q for
+// q < 1; only its fraction is carried). Then every triangle left is modelled. (Sparing the triangles that hold a large share
+// of some bin, so that a bin few triangles make is not left empty in most passes, measured
+// worse: docs/rendering.md, "Roulette".)
+void EllipsoidalConnection::apply_roulette() {
+  double total = 0.0;
+  std::size_t n = 0;
+  for (const TriangleState& ts : m_tri)
+    if (ts.importance > 0.0) {
+      total += ts.importance;
+      ++n;
+    }
+  const double threshold = n > 0 ? m_roulette_share * total / double(n) : 0.0;
+  double sum = m_roulette_u;  // the running sum's fraction
+  for (std::size_t i = 0; i < m_tri.size(); ++i) {
+    TriangleState& ts = m_tri[i];
+    if (ts.importance > 0.0 && ts.importance < threshold) {
+      const double q = ts.importance / threshold;
+      sum += q;
+      if (sum >= 1.0) {
+        sum -= 1.0;
+        ts.importance = threshold;
+        ts.inv_keep = 1.0 / q;
+      } else {
+        ts.importance = 0.0;
+      }
+    }
+    model_triangle(i);
+  }
 }
 
 // The tent's smallness test: the triangle's diameter below kTentSmall x its distance to the
@@ -278,6 +323,7 @@ void EllipsoidalConnection::build() {
     build_cluster_choices();
     return;
   }
+  if (m_roulette_share > 0.0) apply_roulette();
   build_bins(0, std::uint32_t(m_slots.size()), m_k0, m_k1, m_bin_cands.data(), m_bin_weight.data(),
              m_bin_weight_all.data());
 }
@@ -547,7 +593,7 @@ bool EllipsoidalConnection::sample_triangle(std::uint32_t c0, std::uint32_t c1, 
   out->x = smp.x;
   out->triangle = triangle(c.index);
   out->tau = tau;
-  out->inv_pdf = smp.weight() / (p_outer * (c.p / total) * ptau);
+  out->inv_pdf = smp.weight() * ts.inv_keep / (p_outer * (c.p / total) * ptau);
   return true;
 }
 
@@ -572,7 +618,7 @@ double EllipsoidalConnection::pdf(int k, std::uint32_t id, const Vec3& x) {
     const double m = sec.measure(phi);
     if (!inside || !(m > 0.0)) return 0.0;
     const double p = c.p / m_cands[bin_end(k) - 1].cdf;  // its probability in the bin
-    return p * pdf_tau(m_tri[c.index], o, tau) / (sec.total_angle() * m);
+    return p * pdf_tau(m_tri[c.index], o, tau) / (sec.total_angle() * m * m_tri[c.index].inv_keep);
   }
   return 0.0;
 }

@@ -16,6 +16,9 @@ constexpr long long kMaxGuideRays = 1LL << 40;
 // (1.5e6 rays give 65,536 triangles ~23 anchors, 235,136 ~6). 2^15 before.
 constexpr long long kDefaultClusterAbove = 65536;
 constexpr long long kMaxTriangles = 1LL << 40;
+// Above the mean importance x this, every triangle would take part by roulette at one sample
+// per bin: a share that large only adds variance.
+constexpr double kMaxRoulette = 100.0;
 // render.allocation's values, in the order of EllipsoidalOptions::Allocation.
 constexpr const char* kAllocationNames[] = {"deviation", "proportional", "uniform"};
 
@@ -43,6 +46,10 @@ EllipsoidalOptions parse_ellipsoidal_options(const ConfigNode& render) {
   o.guide_rays = render.get_int("guide_rays", kDefaultGuideRays, 0, kMaxGuideRays);
   // cluster_above (default 65536): triangle count above which the two-level choice is used.
   o.cluster_above = render.get_int("cluster_above", kDefaultClusterAbove, 0, kMaxTriangles);
+  // roulette (default EllipsoidalOptions::kDefaultRoulette, 0 = off): the share of the mean
+  // importance, over the samples per bin, below which triangles take part by Russian roulette.
+  o.roulette =
+      render.get_double("roulette", EllipsoidalOptions::kDefaultRoulette, 0.0, kMaxRoulette);
   return o;
 }
 
@@ -52,6 +59,7 @@ void EllipsoidalOptions::write(YamlWriter& w) const {
   w.key("pair_allocation").value(pair_allocation);
   w.key("guide_rays").value(guide_rays);
   w.key("cluster_above").value(cluster_above);
+  w.key("roulette").value(roulette);
 }
 
 const EllipsoidalOptions& ellipsoidal_options(const RenderConfig& config) {

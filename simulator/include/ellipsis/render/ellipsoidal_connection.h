@@ -162,6 +162,19 @@ class EllipsoidalConnection {
   // the triangle is unoccluded (1: no guess); only bin_visible_share() reads it.
   void set_importance(std::size_t i, double importance, bool fine_model = true,
                       double visible_share = 1.0);
+  // Russian roulette on the window's least important triangles (single level only; call after
+  // query(), before the importances: docs/rendering.md, "Roulette"). At build(), a triangle
+  // whose importance is below `share` x the mean importance of the window's triangles is kept
+  // with probability q = importance / threshold and then weighs as the threshold, its samples'
+  // inv_pdf divided by q (Horvitz-Thompson), so each bin's estimate keeps its expectation over
+  // the roulette. The keeps are one systematic sample in query order (spatially coherent) from
+  // u in [0, 1): each triangle's inclusion probability is exactly its q, and neighbours share
+  // the draws. share 0 (the default after every query): off. pdf() is then the density given
+  // the kept triangles.
+  void set_roulette(double share, double u);
+  // Triangle i's importance as the pick weights use it: set_importance's, or after build() with
+  // the roulette, 0 (left out) or the threshold (kept).
+  double pick_importance(std::size_t i) const { return m_tri[i].importance; }
 
   // Two-level step 1: the clusters whose conservative range meets the window; their triangles'
   // importance comes from `triangle_importance(slot)` when a sample first picks them. Then
@@ -188,7 +201,8 @@ class EllipsoidalConnection {
   // stratified over a bin's samples stratifies the triangle choice and tau. False when the
   // sample lands on no arc (a tangency within rounding): it then contributes 0.
   bool sample(int k, double u, double u_arc, ConnectionSample* out);
-  // The area density of sample() at x on triangle id for bin k (0 where it cannot land).
+  // The area density of sample() at x on triangle id for bin k (0 where it cannot land), times
+  // the triangle's keep probability under the roulette (what a sample's inv_pdf inverts).
   double pdf(int k, std::uint32_t id, const Vec3& x);
 
  private:
@@ -264,8 +278,10 @@ class EllipsoidalConnection {
     double importance = 0;
     double inv_visible_share = 1;  // 1 / visible_share of set_importance
     double beta = 1;               // uniform share of its tau density
+    double inv_keep = 1;           // 1 / the roulette's probability of keeping it (set_roulette)
     int k_first = 0, k_last = -1;  // the bins its exact range spans
     bool use_tent = false;
+    bool fine_model = false;  // set_importance's, kept for the tau model's deferred build
     // tau from the measured-rate model instead of the tent in every bin (a tent triangle takes
     // it in its first bin only, where its section is born below the tent's lowest vertex)
     bool rate_model = false;
@@ -277,6 +293,8 @@ class EllipsoidalConnection {
                           const std::array<double, 3>& r2) const;
   void set_triangle_importance(std::size_t i, double importance, bool fine_model,
                                double visible_share);
+  void model_triangle(std::size_t i);
+  void apply_roulette();
   // Inline: the query tests every triangle it reaches (~4,000 per bunny pair), and the call cost
   // as much as the test.
   [[gnu::always_inline]] bool culled(std::uint32_t slot) const {
@@ -330,7 +348,8 @@ class EllipsoidalConnection {
   const ConnectionMesh& m_mesh;
   PathLengthQuery m_query;
   Foci m_foci;
-  bool m_same_foci = false;  // f1 == f2 (confocal)
+  bool m_same_foci = false;                       // f1 == f2 (confocal)
+  double m_roulette_share = 0, m_roulette_u = 0;  // set_roulette
   double m_t0 = 0, m_dt = 1;
   int m_k0 = 0, m_k1 = -1;
   std::vector<std::uint32_t> m_slots;     // BVH leaf slots of the triangles reaching the window

@@ -36,7 +36,7 @@ class EmbreeScene;
 // Revision of the estimators' sampling: bump it whenever a change alters what an estimator
 // produces for a given seed (its noise, not only its mean). Cached bench references carry it in
 // their identity, so a reference rendered by an older sampler is not reused.
-inline constexpr int kEstimatorRevision = 23;
+inline constexpr int kEstimatorRevision = 24;
 
 // Consecutive pairs [first_pair, first_pair + count) with one laser spot; rows of the film for
 // them are contiguous, `bins` doubles each.
@@ -58,6 +58,12 @@ struct RandomStreams {
   Pcg32 for_path_extension(std::size_t pair, std::uint64_t path) const {
     return Pcg32(seed + (path + 1) * kPathSeedStep, kExtensionStreams + pass * pairs + pair);
   }
+  // The pair's stream for the choice's own random decisions (the ellipsoidal roulette), apart
+  // from its main stream so that they shift none of the samples' numbers.
+  Pcg32 for_choice(std::size_t pair) const {
+    return Pcg32(seed, kChoiceStreams + pass * pairs + pair);
+  }
+  static constexpr std::uint64_t kChoiceStreams = 1ull << 61;
   static constexpr std::uint64_t kExtensionStreams = 1ull << 62;
   static constexpr std::uint64_t kPathSeedStep = 0x9e3779b97f4a7c15ULL;  // 2^64 / golden ratio
 };
