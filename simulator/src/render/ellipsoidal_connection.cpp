@@ -222,9 +222,9 @@ void EllipsoidalConnection::set_roulette(double share, double u) {
 
 // set_roulette's draw: the running sum of the keep probabilities q in query order, offset by u,
 // keeps a triangle where it passes an integer (systematic sampling: probability exactly q for
-// q < 1; only its fraction is carried). Then every triangle left is modelled. (Sparing the triangles that hold a large share
-// of some bin, so that a bin few triangles make is not left empty in most passes, measured
-// worse: docs/rendering.md, "Roulette".)
+// q < 1; only its fraction is carried). Then every triangle left is modelled. (Sparing the
+// triangles that hold a large share of some bin, so that a bin few triangles make is not left
+// empty in most passes, measured worse: docs/rendering.md, "Roulette".)
 void EllipsoidalConnection::apply_roulette() {
   double total = 0.0;
   std::size_t n = 0;

@@ -169,8 +169,8 @@ class EllipsoidalConnection {
   // inv_pdf divided by q (Horvitz-Thompson), so each bin's estimate keeps its expectation over
   // the roulette. The keeps are one systematic sample in query order (spatially coherent) from
   // u in [0, 1): each triangle's inclusion probability is exactly its q, and neighbours share
-  // the draws. share 0 (the default after every query): off. pdf() is then the density given
-  // the kept triangles.
+  // the draws. share 0 (the default after every query): off. pdf() then includes the keep
+  // probability.
   void set_roulette(double share, double u);
   // Triangle i's importance as the pick weights use it: set_importance's, or after build() with
   // the roulette, 0 (left out) or the threshold (kept).

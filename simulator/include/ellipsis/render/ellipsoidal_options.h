@@ -39,10 +39,10 @@ struct EllipsoidalOptions final : EstimatorOptions {
   // samples x its mean take part by Russian roulette (EllipsoidalConnection::set_roulette;
   // docs/rendering.md, "Roulette"): unbiased, and the setup skips most of them.
   double roulette = kDefaultRoulette;
-  // On the bunny (64x64, 4 seeds at 1 sample, 3 at 2 and 6, against the reference; docs/bench.md
-  // "2026-12-25 (morning)"): 1 sample 3.61 % at 0, 3.54 / 3.37 / 3.42 / 3.61 / 5.14 % at 0.25 /
-  // 0.5 / 0.75 / 1 / 2, the 32x32 pass's instructions -16 % at 0.5 and -22 % at 1; 6 samples
-  // 0.960 / 0.952 / 0.979 / 1.034 % at 0 / 0.5 / 1 / 2 for -3.7 / -5.3 / -7.6 %.
+  // On the bunny (64x64, 4 seeds at 1 sample, 3 at 6, against the reference; docs/bench.md
+  // "2026-12-25 (morning)"): 1 sample 3.61 % at 0, 3.30 % at 0.5 (3.54 / 3.42 / 3.61 / 5.14 % at
+  // 0.25 / 0.75 / 1 / 2), the 32x32 pass's instructions -17 % at 0.5 and -22 % at 1; 6 samples
+  // 0.960 / 0.952 / 0.979 / 1.034 % at 0 / 0.5 / 1 / 2 for -4.0 / -5.3 / -7.6 %.
   static constexpr double kDefaultRoulette = 0.5;
 
   void write(YamlWriter& w) const override;
