@@ -19,6 +19,7 @@ set(ELLIPSIS_SLOW_TESTS
     "EllipsoidalClusters.AgreeWithTheOneLevelChoicePerBin" # statistical: 160 renders
     "Ellipsoidal.OneSamplePass*"                       # statistical: 192 renders
     "Ellipsoidal.RouletteKeepsTheMean"                 # statistical: 192 renders
+    "Ellipsoidal.StripsKeepTheMean"                    # statistical: 192 renders
     "TimeBudget.HoldsWhenOnePassIsLongerThanTheBudget" # a 1 s budget, timed
     "TimeBudget.PartialLastPassIsUnbiased"             # statistical: 32 renders
     "SensorFit.*"                                      # per-scan-point fits (~5-10 s each)

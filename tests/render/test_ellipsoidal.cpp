@@ -262,6 +262,27 @@ TEST(Ellipsoidal, RouletteKeepsTheMean) {
   }
 }
 
+// render.strips (ellipsoidal_connection_strips.cpp) only changes how a strip triangle's point in
+// its bin is drawn: the means are those of the tau-and-section sampler, bin by bin, confocal and
+// with a laser apart from the sensor (where the strips solve for spheroids).
+TEST(Ellipsoidal, StripsKeepTheMean) {
+  for (const std::string capture : {"",
+                                    "capture: {mode: single, grid: [6, 6], extent: [0.6, 0.6],"
+                                    " laser_position: [0.2, 0.1, 0]}\n"}) {
+    const auto config = [&capture](const std::string& strips) {
+      std::string text = low_res_bunny(6, "method: ellipsoidal, samples: 2, strips: " + strips);
+      if (!capture.empty())
+        text.replace(text.find("capture:"), text.find("time:") - text.find("capture:"), capture);
+      return parse(text, ELLIPSIS_SOURCE_DIR);
+    };
+    const RenderConfig with = config("true"), without = config("false");
+    for (int point : {0, 14}) {
+      const BinStats a = replicate(with, 24, point), b = replicate(without, 24, point);
+      expect_same_mean(a, b, capture + "point " + std::to_string(point));
+    }
+  }
+}
+
 TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   // Seed-pair errors of the whole capture, with and without each strategy, at equal samples,
   // 16 x 16 scan, 5 mm bins. Measured (rel L2, tail; sampler revision 15): plain 3.16 % / 0.211,
@@ -276,7 +297,10 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   // Revision 19 (the tent's fall with tau, its lowered peak and smaller uniform share): plain
   // 1.83 % / 0.208, guide 1.81 % / 0.204, proportional 1.00 % / 0.475, guide + proportional
   // 0.89 % / 0.458, guide + deviation 0.90 % / 0.293: with the better weights the guide's gain
-  // at an allocation is in rel L2 (11 %) more than in the tail (4 %).
+  // at an allocation is in rel L2 (11 %) more than in the tail (4 %). Revision 25 (the strips,
+  // whose samples vary less, and kSampleRelVariance 0.1): plain 1.51 % / 0.209, guide 1.49 % /
+  // 0.203, proportional 0.88 % / 0.465, guide + proportional 0.75 % / 0.312, guide + deviation
+  // 0.74 % / 0.296: the deviation allocation's tail 5 % lighter at the same rel L2.
   // docs/rendering.md "Sample allocation" has the full-size numbers.
   auto config = [](const std::string& keys) {
     return parse(low_res_bunny(16, "method: ellipsoidal, samples: 8" + keys, 320),
@@ -297,8 +321,8 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   EXPECT_LT(both_prop.rel_l2, 0.95 * prop.rel_l2);
   EXPECT_LT(both_prop.p999, prop.p999);
   EXPECT_LT(both.rel_l2, 0.6 * plain.rel_l2);
-  // The deviation allocation: a lighter tail for a few percent of rel L2.
-  EXPECT_LT(both.p999, 0.92 * both_prop.p999);
+  // The deviation allocation: a lighter tail for at most a few percent of rel L2.
+  EXPECT_LT(both.p999, 0.97 * both_prop.p999);
   EXPECT_LT(both.rel_l2, 1.1 * both_prop.rel_l2);
 }
 

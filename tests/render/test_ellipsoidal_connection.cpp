@@ -14,6 +14,7 @@
 #include <numbers>
 #include <random>
 
+#include "ellipsis/geometry/ellipse_section.h"
 #include "ellipsis/render/ellipsoidal_connection.h"
 
 namespace ellipsis {
@@ -27,8 +28,9 @@ double chi2_critical(int k) {  // upper critical value at tail 1e-6 (Wilson-Hilf
 struct Case {
   std::string name;
   Vec3 f1, f2;
-  double tau0, tau1;  // the bin
-  bool far = false;   // the far triangle (far_vertices) instead of the three near ones
+  double tau0, tau1;   // the bin
+  bool far = false;    // the far triangle (far_vertices) instead of the three near ones
+  bool strip = false;  // the strip triangle (strip_vertices)
 };
 
 // Three triangles: a tilted quad (two triangles) and one more, all at z > 0.
@@ -47,6 +49,19 @@ std::vector<std::array<std::uint32_t, 3>> faces() {
 // of the measured-rate model.
 std::vector<Vec3> far_vertices() {
   return {Vec3(-0.01, 0.0, 1.0), Vec3(0.01, 0.0, 1.0), Vec3(0.0, 0.015, 1.02)};
+}
+
+// One triangle 2-3 cm across about 1 m from the origin, tilted so that path length rises along
+// every edge: the strip sampler fits it (ellipsoidal_connection_strips.cpp). Its sphere's L = 2|x|
+// at the vertices: 2.0, 2.0244, 2.0505; the spheroid's below: 2.0735, 2.0989, 2.1219.
+std::vector<Vec3> strip_vertices() {
+  return {Vec3(0.0, 0.0, 1.0), Vec3(0.02, 0.005, 1.012), Vec3(-0.004, 0.022, 1.025)};
+}
+
+PathLengthBvh case_bvh(const Case& cs) {
+  if (cs.strip) return PathLengthBvh::from_mesh(strip_vertices(), {{0, 1, 2}});
+  if (cs.far) return PathLengthBvh::from_mesh(far_vertices(), {{0, 1, 2}});
+  return PathLengthBvh::from_mesh(vertices(), faces());
 }
 
 constexpr int kCells = 12;  // barycentric cells per triangle side
@@ -70,8 +85,7 @@ class Connection : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Connection, SamplerMatchesItsDensityAndTheArea) {
   const Case& cs = GetParam();
-  const PathLengthBvh bvh = cs.far ? PathLengthBvh::from_mesh(far_vertices(), {{0, 1, 2}})
-                                   : PathLengthBvh::from_mesh(vertices(), faces());
+  const PathLengthBvh bvh = case_bvh(cs);
   const ConnectionMesh mesh(bvh);
   EllipsoidalConnection conn(mesh);
   const double dt = cs.tau1 - cs.tau0;
@@ -183,9 +197,63 @@ INSTANTIATE_TEST_SUITE_P(
         // its vertices 2.0001 and 2.0402; the spheroid's foci 10 cm apart:
         // L >= 2.0025, its vertices 2.0026 and 2.0427).
         Case{"sphere_tent_edge_minimum", Vec3(0, 0, 0), Vec3(0, 0, 0), 1.9995, 2.012, true},
-        Case{"spheroid_tent_edge_minimum", Vec3(-0.05, 0, 0), Vec3(0.05, 0, 0), 2.002, 2.015,
+        Case{"spheroid_tent_edge_minimum", Vec3(-0.05, 0, 0), Vec3(0.05, 0, 0), 2.002, 2.015, true},
+        // The strip triangle: a bin across its middle level (both of a line's levels found),
+        // one from below its minimum, one past its maximum, one holding all of it; the
+        // spheroid's across its middle.
+        Case{"strip_sphere_middle", Vec3(0, 0, 0), Vec3(0, 0, 0), 2.01, 2.03, false, true},
+        Case{"strip_sphere_first", Vec3(0, 0, 0), Vec3(0, 0, 0), 1.995, 2.02, false, true},
+        Case{"strip_sphere_last", Vec3(0, 0, 0), Vec3(0, 0, 0), 2.035, 2.06, false, true},
+        Case{"strip_sphere_whole", Vec3(0, 0, 0), Vec3(0, 0, 0), 1.99, 2.06, false, true},
+        Case{"strip_spheroid_middle", Vec3(-0.3, 0.1, 0), Vec3(0.2, -0.1, 0), 2.085, 2.11, false,
              true}),
     [](const auto& test) { return test.param.name; });
+
+// The strip sampler's density by area is the same on every line of its parametrization to
+// within the path length's curvature over the triangle: one triangle's samples in a bin all carry
+// nearly the same inv_pdf (here within 1 %), where a tau from the tent or the measured rates with
+// a point on that tau's section carried the ratio of the true area density in tau to the model's
+// (with ConnectionMesh::strips off the same bins spread 7-1500x more: 2.6 %, 10x, 3.9 %). Both
+// means are the exact area in the bin.
+TEST(ConnectionStrips, OneTrianglesSamplesCarryNearlyTheSameWeight) {
+  for (const auto& [f1, f2, tau0, tau1] :
+       {std::tuple{Vec3(0, 0, 0), Vec3(0, 0, 0), 2.01, 2.03},
+        std::tuple{Vec3(0, 0, 0), Vec3(0, 0, 0), 1.995, 2.015},
+        std::tuple{Vec3(-0.3, 0.1, 0), Vec3(0.2, -0.1, 0), 2.085, 2.11}}) {
+    const PathLengthBvh bvh = PathLengthBvh::from_mesh(strip_vertices(), {{0, 1, 2}});
+    double spread[2];
+    for (const bool strips : {true, false}) {
+      ConnectionMesh mesh(bvh);
+      mesh.strips = strips;
+      EllipsoidalConnection conn(mesh);
+      ASSERT_EQ(conn.query(f1, f2, tau0, tau1 - tau0, 0, 0), 1u);
+      conn.set_importance(0, 1.0, true);
+      conn.build();
+      std::mt19937_64 rng(3);
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      double lo = 1e300, hi = 0.0, sum = 0.0, sum2 = 0.0;
+      constexpr int kN = 20000;
+      for (int s = 0; s < kN; ++s) {
+        ConnectionSample smp;
+        if (!conn.sample(0, u(rng), u(rng), &smp)) continue;
+        lo = std::min(lo, smp.inv_pdf);
+        hi = std::max(hi, smp.inv_pdf);
+        sum += smp.inv_pdf;
+        sum2 += smp.inv_pdf * smp.inv_pdf;
+      }
+      ASSERT_GT(lo, 0.0);
+      spread[strips ? 0 : 1] = hi / lo - 1.0;
+      // E[inv_pdf] is the exact area in the bin (area_below at its ends), 5 standard errors.
+      const SectionSetup st = prepare_section(Foci(f1, f2), bvh.triangle(0));
+      const double area = area_below(st, tau1 - 2.0 * st.h) - area_below(st, tau0 - 2.0 * st.h);
+      const double mean = sum / kN, se = std::sqrt((sum2 / kN - mean * mean) / kN);
+      EXPECT_NEAR(mean, area, 5.0 * se) << strips << " " << tau0;
+    }
+    std::printf("inv_pdf spread: strips %.2e, without %.2e\n", spread[0], spread[1]);
+    EXPECT_LT(spread[0], 0.01);
+    EXPECT_GT(spread[1], 4.0 * spread[0]);
+  }
+}
 
 }  // namespace
 }  // namespace ellipsis

@@ -273,7 +273,9 @@ TEST(PassSchedule, LongOneSampleTimingDoesNotHoldThePlanAtOne) {
 // it, so the segment's blocks keep their planned samples instead of the one-sample floor, and the
 // render ends within B (1 + kDeadlineGrace) plus a unit. 160 blocks (10 per segment), 0.5 ms + s
 // x 0.05 ms a unit, 1 thread, a 1 s budget: ~110 samples a unit, the last segment ~15 ms (1.5 %
-// of B) late, which a deadline at B cut (its last blocks at one sample: checked).
+// of B) late, which a deadline at B cut (its last blocks at one sample: checked). The end's slack
+// is 30 ms: a unit (~6 ms) and the scheduling of a loaded machine (beside another test under
+// `ctest -j2` a slack of 10 ms failed once).
 TEST(PassSchedule, ALateLastSegmentFinishesWithinTheGrace) {
   using Clock = std::chrono::steady_clock;
   const std::size_t blocks = 10 * kSegments;
@@ -294,7 +296,7 @@ TEST(PassSchedule, ALateLastSegmentFinishesWithinTheGrace) {
   EXPECT_GE(r.units, blocks);              // the first pass whole
   EXPECT_GT(r.min_samples(), 50);          // no block at the floor
   EXPECT_GT(took, limits.budget_seconds);  // it did run late
-  EXPECT_LE(took, limits.budget_seconds * (1.0 + kDeadlineGrace) + 0.01);
+  EXPECT_LE(took, limits.budget_seconds * (1.0 + kDeadlineGrace) + 0.03);
 }
 
 // One pass of 2^20 samples per bin would take hours; the budget still holds (the first pass, one

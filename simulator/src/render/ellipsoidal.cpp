@@ -70,9 +70,12 @@ namespace {
 enum class VisibilityMode { None, Rays, Coplanar, ConvexFacing };
 
 // The relative variance of one sample where nothing is occluded, in the deviation allocation:
-// above what the bunny's bright bins show (~0.01), because v is itself a coarse guess; 0.3 beat
-// 0.1 and 0.02 (which move too many samples into bins the guide wrongly thinks half hidden).
-constexpr double kSampleRelVariance = 0.3;
+// above what the bunny's bright bins show (~0.01), because v is itself a coarse guess. With the
+// tau sampler alone 0.3 beat 0.1 and 0.02 (which moved too many samples into bins the guide
+// wrongly thinks half hidden); with the strips (render.strips), whose samples vary less, 0.1
+// (64x64 bunny, against the reference: 1 sample 2.879 -> 2.873 %, 6 samples 0.852 -> 0.845 %, 16
+// samples 0.490 -> 0.472 %; 0.05: 2.922, 0.843, 0.485 %; 0.6 at 6 samples: 0.882 %).
+constexpr double kSampleRelVariance = 0.1;
 // v is floored there: a bin the guide thinks all but hidden gets at most ~30 x its share.
 constexpr double kMinVisibleShare = 1e-3;
 // The deviation allocation's samples go as sigma^kTailExponent: the exponent 1 (Neyman) is
@@ -173,6 +176,7 @@ class EllipsoidalEstimator final : public Estimator {
     m_clustered = (long long)n > ellipsoidal_options(config).cluster_above;
     m_pair_allocation = ellipsoidal_options(config).pair_allocation;
     m_roulette = m_clustered ? 0.0 : ellipsoidal_options(config).roulette;
+    m_mesh.strips = ellipsoidal_options(config).strips;
     // The guides are built from rays whenever occlusion is possible, also under the convex
     // shortcut, so the shortcuts change no random decision (tests compare them sample for
     // sample). A planar scene needs none: every centroid is visible, the weights would all be 1.

@@ -115,24 +115,6 @@ ConnectionMesh::ConnectionMesh(const PathLengthBvh& b, const std::vector<std::in
   }
 }
 
-// The "tent" model of how a small triangle's area is distributed over path length: for a
-// function linear over the triangle with sorted vertex values g0 <= g1 <= g2, the area density
-// rises linearly from g0 to g1 and falls linearly to g2. It is mixed with a uniform density (the
-// true range may start below g0), which keeps the estimator unbiased whatever the triangle.
-[[gnu::always_inline]] inline EllipsoidalConnection::Tent::Tent(double a, double b, double c)
-    : g0(a), g1(b), g2(c) {
-  const double w = g2 - g0;
-  r0 = g1 > g0 ? 1.0 / (w * (g1 - g0)) : 0.0;
-  r1 = g2 > g1 ? 1.0 / (w * (g2 - g1)) : 0.0;
-}
-// 0 below g0, 1 above g2, the rising and the falling quadratic between: both pieces computed
-// and chosen by selects, so tent_bins' loop over a triangle's bins has no branch that depends on
-// the data (the same values as the branches' form).
-[[gnu::always_inline]] inline double EllipsoidalConnection::Tent::cdf(double t) const {
-  const double rise = (t - g0) * (t - g0) * r0, fall = 1.0 - (g2 - t) * (g2 - t) * r1;
-  const double v = t >= g2 ? 1.0 : t < g1 ? rise : fall;
-  return t <= g0 ? 0.0 : v;
-}
 double EllipsoidalConnection::Tent::pdf(double t) const {
   if (t < g0 || t > g2) return 0.0;
   if (t < g1) return 2.0 * (t - g0) * r0;
@@ -210,6 +192,7 @@ void EllipsoidalConnection::model_triangle(std::size_t i) {
   ts.use_tent = false;
   ts.rate_model = false;
   ts.beta = 1.0;
+  ts.strip = false;
   if (!(ts.fine_model && ts.importance > 0.0 && ts.k_first <= ts.k_last)) return;
   model_tau(i);
   ts.rate_model = !ts.use_tent || ts.beta > kRateBeta;
@@ -293,6 +276,7 @@ void EllipsoidalConnection::model_tau(std::size_t i) {
   // The tent is built once, from its final vertices (its constructor divides twice).
   ts.use_tent = width > 1e-9 * g2 && g0 - m_ranges[i].min <= kTentMinGap * width &&
                 small_against_foci(i, r1, r2);
+  ts.strip = m_mesh.strips && width > 1e-9 * g2 && strip_fits(i, r1, r2, d);
   if (!ts.use_tent) {
     ts.tent = Tent(g0, g1, g2);
     return;
@@ -567,10 +551,12 @@ bool EllipsoidalConnection::sample_triangle(std::uint32_t c0, std::uint32_t c1, 
   if (!(c.p > 0.0))
     return false;  // a list whose weights are all 0 (a cluster's bin it only touches)
   const TriangleState& ts = m_tri[c.index];
-  Overlap o = overlap(c.index, k);
-  apply_rate_model(j, &o);
   const double c_lo = j > c0 ? m_cands[j - 1].cdf : 0.0;
   const double v = std::clamp((t - c_lo) / c.p, 0.0, 1.0);
+  if (ts.strip)
+    return sample_strip(c.index, k, v, u_arc, ts.inv_keep / (p_outer * (c.p / total)), out);
+  Overlap o = overlap(c.index, k);
+  apply_rate_model(j, &o);
   const double beta = o.beta;
   // tau from the density pdf_tau: the measured rates (their uniform share built in, beta = 0),
   // or the mixture beta * uniform + (1 - beta) * tent, restricted to the overlap. (Inverting the
@@ -603,6 +589,8 @@ double EllipsoidalConnection::pdf(int k, std::uint32_t id, const Vec3& x) {
   for (std::uint32_t j = bin_begin(k); j < bin_end(k); ++j) {
     const Candidate& c = m_cands[j];
     if (triangle(c.index) != id || !(c.p > 0.0)) continue;
+    if (m_tri[c.index].strip)  // its density by area given the triangle, times the pick's
+      return strip_pdf(c.index, k, x) * (c.p / m_cands[bin_end(k) - 1].cdf);
     const double tau = m_foci.path_length(x);
     Overlap o = overlap(c.index, k);
     apply_rate_model(j, &o);

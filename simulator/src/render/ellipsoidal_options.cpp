@@ -50,6 +50,8 @@ EllipsoidalOptions parse_ellipsoidal_options(const ConfigNode& render) {
   // importance, over the samples per bin, below which triangles take part by Russian roulette.
   o.roulette =
       render.get_double("roulette", EllipsoidalOptions::kDefaultRoulette, 0.0, kMaxRoulette);
+  // strips (default true): the strip sampler for the triangles it fits.
+  o.strips = render.get_bool("strips", true);
   return o;
 }
 
@@ -60,6 +62,7 @@ void EllipsoidalOptions::write(YamlWriter& w) const {
   w.key("guide_rays").value(guide_rays);
   w.key("cluster_above").value(cluster_above);
   w.key("roulette").value(roulette);
+  w.key("strips").value(strips);
 }
 
 const EllipsoidalOptions& ellipsoidal_options(const RenderConfig& config) {

@@ -22,7 +22,12 @@
 //      (ellipsoidal_connection_rates.cpp); a second number picks the point
 //      uniformly in angle on the section's arcs (geometry/arc_sampling.h), weighted by the
 //      measure M = dA / (dtau dphi);
-//   inv_pdf = M / (pdf_angle p_j pdf_tau): the area per sample.
+//   inv_pdf = M / (pdf_angle p_j pdf_tau): the area per sample. A triangle whose path length
+//   rises along every line of the strip parametrization (ConnectionMesh::strips;
+//   ellipsoidal_connection_strips.cpp) takes its point uniformly by area in its part of the bin
+//   instead: the same number's residual and the second number give a level of the linear
+//   interpolant of path length and a place along that level's segment, between the levels where
+//   that line reaches the bin's ends; inv_pdf = the area of the line's part / p_j.
 // Two-level choice (for meshes too large for step 1 to touch every triangle of every scan point;
 // docs/rendering.md, "Clusters"): query_clusters replaces step 1 by the mesh's clusters (BVH
 // subtrees of at most ConnectionMesh::kClusterTriangles triangles, with their box's conservative
@@ -108,6 +113,9 @@ struct ConnectionMesh {
   // render with their frames made per scan point.
   static constexpr std::size_t kSphereFrameTriangles = 65536;  // ~12 MB of frames at most
   std::vector<SphereSectionFrame> slot_sphere_frame;
+  // render.strips: whether the connections of this mesh sample the triangles the strip sampler
+  // fits by area (EllipsoidalConnection::sample_strip).
+  bool strips = true;
   std::vector<Cluster> clusters;  // a cut of the BVH, in leaf order
 };
 
@@ -286,7 +294,36 @@ class EllipsoidalConnection {
     // it in its first bin only, where its section is born below the tent's lowest vertex)
     bool rate_model = false;
     std::int32_t setup = -1;  // its SectionSetup in m_setups, once a sample needed it
+    // Sampled by area in its strips (sample_strip): its path length rises along every line of
+    // the strip parametrization (strip_fits); its vertices' order by path length (two bits per
+    // rank) and the interpolant's middle value.
+    bool strip = false;
+    std::uint8_t strip_order = 0;
+    double strip_g1 = 0;
   };
+  // The strip sampler (ellipsoidal_connection_strips.cpp): a strip triangle in bin k, its
+  // vertices in increasing path length, the area density over the levels of the linear
+  // interpolant of path length, and the bin's ends; line s of its parametrization, straight
+  // below and above the middle level (its point there, and its directions per unit level).
+  struct Strip {
+    Vec3 q0, q1, q2;
+    Tent linear;
+    double tau0 = 0, tau1 = 0;
+  };
+  struct StripLine {
+    Vec3 kink, lower, upper;
+  };
+  bool strip_fits(std::size_t i, const std::array<double, 3>& r1, const std::array<double, 3>& r2,
+                  const std::array<double, 3>& d);
+  void strip_of(std::size_t i, int k, Strip* st) const;
+  static StripLine strip_line(const Strip& st, double s);
+  static Vec3 line_point(const Strip& st, const StripLine& line, double t);
+  double leave_spheroid(const Vec3& p, const Vec3& dir, double target) const;
+  double strip_level(const Strip& st, const StripLine& line, double kink_tau, double target) const;
+  bool strip_span(const Strip& st, const StripLine& line, double* t_lo, double* t_hi) const;
+  bool sample_strip(std::size_t i, int k, double v, double u_arc, double weight,
+                    ConnectionSample* out) const;
+  double strip_pdf(std::size_t i, int k, const Vec3& x) const;
 
   void model_tau(std::size_t i);
   bool small_against_foci(std::size_t i, const std::array<double, 3>& r1,
@@ -372,5 +409,24 @@ class EllipsoidalConnection {
   std::vector<std::array<double, 2>> m_cluster_tau;  // path length at the centroid, its spread
   std::vector<std::uint32_t> m_open_bins;
 };
+
+// The "tent" model of how a small triangle's area is distributed over path length: for a
+// function linear over the triangle with sorted vertex values g0 <= g1 <= g2, the area density
+// rises linearly from g0 to g1 and falls linearly to g2. It is mixed with a uniform density (the
+// true range may start below g0), which keeps the estimator unbiased whatever the triangle.
+[[gnu::always_inline]] inline EllipsoidalConnection::Tent::Tent(double a, double b, double c)
+    : g0(a), g1(b), g2(c) {
+  const double w = g2 - g0;
+  r0 = g1 > g0 ? 1.0 / (w * (g1 - g0)) : 0.0;
+  r1 = g2 > g1 ? 1.0 / (w * (g2 - g1)) : 0.0;
+}
+// 0 below g0, 1 above g2, the rising and the falling quadratic between: both pieces computed
+// and chosen by selects, so tent_bins' loop over a triangle's bins has no branch that depends on
+// the data (the same values as the branches' form).
+[[gnu::always_inline]] inline double EllipsoidalConnection::Tent::cdf(double t) const {
+  const double rise = (t - g0) * (t - g0) * r0, fall = 1.0 - (g2 - t) * (g2 - t) * r1;
+  const double v = t >= g2 ? 1.0 : t < g1 ? rise : fall;
+  return t <= g0 ? 0.0 : v;
+}
 
 }  // namespace ellipsis

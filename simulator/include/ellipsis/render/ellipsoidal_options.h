@@ -44,6 +44,11 @@ struct EllipsoidalOptions final : EstimatorOptions {
   // 0.25 / 0.75 / 1 / 2), the 32x32 pass's instructions -17 % at 0.5 and -22 % at 1; 6 samples
   // 0.960 / 0.952 / 0.979 / 1.034 % at 0 / 0.5 / 1 / 2 for -4.0 / -5.3 / -7.6 %.
   static constexpr double kDefaultRoulette = 0.5;
+  // strips: a triangle whose path length rises along every line of the strip parametrization
+  // takes its samples uniformly by area in its part of the bin, instead of a tau from the tent or
+  // the measured rates and a point on that tau's section (ConnectionMesh::strips;
+  // docs/rendering.md, "Strips"): both exact in their bin, the strips with less variance.
+  bool strips = true;
 
   void write(YamlWriter& w) const override;
 };
