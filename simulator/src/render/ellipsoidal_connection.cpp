@@ -192,7 +192,7 @@ void EllipsoidalConnection::model_triangle(std::size_t i) {
   ts.use_tent = false;
   ts.rate_model = false;
   ts.beta = 1.0;
-  ts.strip = false;
+  ts.strip = 0;
   if (!(ts.fine_model && ts.importance > 0.0 && ts.k_first <= ts.k_last)) return;
   model_tau(i);
   ts.rate_model = !ts.use_tent || ts.beta > kRateBeta;
@@ -276,7 +276,9 @@ void EllipsoidalConnection::model_tau(std::size_t i) {
   // The tent is built once, from its final vertices (its constructor divides twice).
   ts.use_tent = width > 1e-9 * g2 && g0 - m_ranges[i].min <= kTentMinGap * width &&
                 small_against_foci(i, r1, r2);
-  ts.strip = m_mesh.strips && width > 1e-9 * g2 && strip_fits(i, r1, r2, d);
+  // Whether the strips fit is decided at the triangle's first pick (is_strip): at one sample per
+  // bin most triangles are never picked.
+  ts.strip = m_mesh.strips && width > 1e-9 * g2 ? -1 : 0;
   if (!ts.use_tent) {
     ts.tent = Tent(g0, g1, g2);
     return;
@@ -553,7 +555,7 @@ bool EllipsoidalConnection::sample_triangle(std::uint32_t c0, std::uint32_t c1, 
   const TriangleState& ts = m_tri[c.index];
   const double c_lo = j > c0 ? m_cands[j - 1].cdf : 0.0;
   const double v = std::clamp((t - c_lo) / c.p, 0.0, 1.0);
-  if (ts.strip)
+  if (is_strip(c.index))
     return sample_strip(c.index, k, v, u_arc, ts.inv_keep / (p_outer * (c.p / total)), out);
   Overlap o = overlap(c.index, k);
   apply_rate_model(j, &o);
@@ -589,7 +591,7 @@ double EllipsoidalConnection::pdf(int k, std::uint32_t id, const Vec3& x) {
   for (std::uint32_t j = bin_begin(k); j < bin_end(k); ++j) {
     const Candidate& c = m_cands[j];
     if (triangle(c.index) != id || !(c.p > 0.0)) continue;
-    if (m_tri[c.index].strip)  // its density by area given the triangle, times the pick's
+    if (is_strip(c.index))  // its density by area given the triangle, times the pick's
       return strip_pdf(c.index, k, x) * (c.p / m_cands[bin_end(k) - 1].cdf);
     const double tau = m_foci.path_length(x);
     Overlap o = overlap(c.index, k);

@@ -294,10 +294,11 @@ class EllipsoidalConnection {
     // it in its first bin only, where its section is born below the tent's lowest vertex)
     bool rate_model = false;
     std::int32_t setup = -1;  // its SectionSetup in m_setups, once a sample needed it
-    // Sampled by area in its strips (sample_strip): its path length rises along every line of
-    // the strip parametrization (strip_fits); its vertices' order by path length (two bits per
-    // rank) and the interpolant's middle value.
-    bool strip = false;
+    // Sampled by area in its strips (sample_strip): 1 where its path length rises along every
+    // line of the strip parametrization (strip_fits), 0 where not, -1 until its first pick
+    // (is_strip); its vertices' order by path length (two bits per rank) and the interpolant's
+    // middle value.
+    std::int8_t strip = 0;
     std::uint8_t strip_order = 0;
     double strip_g1 = 0;
   };
@@ -313,6 +314,7 @@ class EllipsoidalConnection {
   struct StripLine {
     Vec3 kink, lower, upper;
   };
+  bool is_strip(std::size_t i);
   bool strip_fits(std::size_t i, const std::array<double, 3>& r1, const std::array<double, 3>& r2,
                   const std::array<double, 3>& d);
   void strip_of(std::size_t i, int k, Strip* st) const;
