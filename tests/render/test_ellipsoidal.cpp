@@ -240,47 +240,40 @@ TEST(Ellipsoidal, OneSamplePassSplitsSamplesAcrossPairsAndKeepsTheMean) {
   EXPECT_LT(e_split.rel_l2, 0.85 * e_uniform.rel_l2);
 }
 
-// render.roulette (EllipsoidalConnection::set_roulette) only decides which of a scan point's
-// least important triangles take part, and weighs the kept ones up by their keep probability:
-// the means are those without it, confocal and with a laser apart from the sensor, at a share
-// (roulette / samples = 2 x the mean importance) where most triangles are rouletted.
-TEST(Ellipsoidal, RouletteKeepsTheMean) {
+// The low-resolution bunny's means bin by bin (two scan points, 24 renders of 2 samples each)
+// with render.<key> at `on` and at `off`, confocal and with a laser apart from the sensor.
+void expect_key_keeps_the_mean(const std::string& key, const std::string& on,
+                               const std::string& off) {
   for (const std::string capture : {"",
                                     "capture: {mode: single, grid: [6, 6], extent: [0.6, 0.6],"
                                     " laser_position: [0.2, 0.1, 0]}\n"}) {
-    const auto config = [&capture](const std::string& roulette) {
-      std::string text = low_res_bunny(6, "method: ellipsoidal, samples: 2, roulette: " + roulette);
+    const auto config = [&](const std::string& value) {
+      std::string text = low_res_bunny(6, "method: ellipsoidal, samples: 2, " + key + ": " + value);
       if (!capture.empty())
         text.replace(text.find("capture:"), text.find("time:") - text.find("capture:"), capture);
       return parse(text, ELLIPSIS_SOURCE_DIR);
     };
-    const RenderConfig with = config("4"), without = config("0");
+    const RenderConfig with = config(on), without = config(off);
     for (int point : {0, 14}) {
       const BinStats a = replicate(with, 24, point), b = replicate(without, 24, point);
-      expect_same_mean(a, b, capture + "point " + std::to_string(point));
+      expect_same_mean(a, b, key + " " + capture + "point " + std::to_string(point));
     }
   }
 }
 
+// render.roulette (EllipsoidalConnection::set_roulette) only decides which of a scan point's
+// least important triangles take part, and weighs the kept ones up by their keep probability:
+// the means are those without it, at a share (roulette / samples = 2 x the mean importance)
+// where most triangles are rouletted.
+TEST(Ellipsoidal, RouletteKeepsTheMean) {
+  expect_key_keeps_the_mean("roulette", "4", "0");
+}
+
 // render.strips (ellipsoidal_connection_strips.cpp) only changes how a strip triangle's point in
-// its bin is drawn: the means are those of the tau-and-section sampler, bin by bin, confocal and
-// with a laser apart from the sensor (where the strips solve for spheroids).
+// its bin is drawn: the means are those of the tau-and-section sampler (with a laser apart from
+// the sensor the strips' levels are found on spheroids).
 TEST(Ellipsoidal, StripsKeepTheMean) {
-  for (const std::string capture : {"",
-                                    "capture: {mode: single, grid: [6, 6], extent: [0.6, 0.6],"
-                                    " laser_position: [0.2, 0.1, 0]}\n"}) {
-    const auto config = [&capture](const std::string& strips) {
-      std::string text = low_res_bunny(6, "method: ellipsoidal, samples: 2, strips: " + strips);
-      if (!capture.empty())
-        text.replace(text.find("capture:"), text.find("time:") - text.find("capture:"), capture);
-      return parse(text, ELLIPSIS_SOURCE_DIR);
-    };
-    const RenderConfig with = config("true"), without = config("false");
-    for (int point : {0, 14}) {
-      const BinStats a = replicate(with, 24, point), b = replicate(without, 24, point);
-      expect_same_mean(a, b, capture + "point " + std::to_string(point));
-    }
-  }
+  expect_key_keeps_the_mean("strips", "true", "false");
 }
 
 TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
