@@ -20,9 +20,9 @@ namespace {
 
 // How far path length's gradient may turn a line of the parametrization from the
 // interpolant's, as a share of the interpolant's rise along it (strip_fits): below 1 path
-// length rises along every line; 0.9 leaves a margin for rounding. On the bunny at 64 x 64 the
-// triangles that span several bins pass with 79 % at 0.5, 89 % at 1 (the bound is loose: it
-// takes the gradient's turn over the whole diameter).
+// length rises along every line; 0.9 leaves a margin for rounding. On the bunny (a 2 x 2 scan of
+// the 32 x 32 bench's extent) the triangles that span several bins pass with 79 % at 0.5, 89 %
+// at 1 (the bound is loose: it takes the gradient's turn over the whole diameter).
 constexpr double kStripMaxTurn = 0.9;
 
 // The three vertex values' order, packed two bits per rank.
