@@ -256,17 +256,25 @@ bool EllipsoidalConnection::small_against_foci(std::size_t i, const std::array<d
   return diam < kTentSmall * near;
 }
 
+// Triangle i's vertices' distances to f1 and f2 and their path lengths.
+EllipsoidalConnection::VertexDistances EllipsoidalConnection::vertex_distances(
+    std::size_t i) const {
+  const Triangle& tri = m_mesh.bvh.slot_triangle(m_slots[i]);
+  const Vec3 &f1 = m_foci.f1, &f2 = m_foci.f2;
+  VertexDistances vd;
+  vd.r1 = {(tri.p0 - f1).norm(), (tri.p1 - f1).norm(), (tri.p2 - f1).norm()};
+  vd.r2 = m_same_foci ? vd.r1
+                      : std::array<double, 3>{(tri.p0 - f2).norm(), (tri.p1 - f2).norm(),
+                                              (tri.p2 - f2).norm()};
+  vd.d = {vd.r1[0] + vd.r2[0], vd.r1[1] + vd.r2[1], vd.r1[2] + vd.r2[2]};
+  return vd;
+}
+
 void EllipsoidalConnection::model_tau(std::size_t i) {
   TriangleState& ts = m_tri[i];
   const std::uint32_t slot = m_slots[i];
-  const Triangle& tri = m_mesh.bvh.slot_triangle(slot);
-  const Vec3 &f1 = m_foci.f1, &f2 = m_foci.f2;
-  const std::array<double, 3> r1{(tri.p0 - f1).norm(), (tri.p1 - f1).norm(), (tri.p2 - f1).norm()};
-  const std::array<double, 3> r2 =
-      m_same_foci
-          ? r1
-          : std::array<double, 3>{(tri.p0 - f2).norm(), (tri.p1 - f2).norm(), (tri.p2 - f2).norm()};
-  const std::array<double, 3> d{r1[0] + r2[0], r1[1] + r2[1], r1[2] + r2[2]};
+  const VertexDistances vd = vertex_distances(i);
+  const std::array<double, 3>&r1 = vd.r1, &r2 = vd.r2, &d = vd.d;
   // The vertex values sorted (a three-element network: the same values as std::sort, without
   // its loop and branches).
   const double lo = std::min(d[0], d[1]), hi = std::max(d[0], d[1]);

@@ -73,16 +73,8 @@ bool EllipsoidalConnection::strip_fits(std::size_t i, const std::array<double, 3
 bool EllipsoidalConnection::is_strip(std::size_t i) {
   TriangleState& ts = m_tri[i];
   if (ts.strip < 0) {
-    const Triangle& tri = m_mesh.bvh.slot_triangle(m_slots[i]);
-    const Vec3 &f1 = m_foci.f1, &f2 = m_foci.f2;
-    const std::array<double, 3> r1{(tri.p0 - f1).norm(), (tri.p1 - f1).norm(),
-                                   (tri.p2 - f1).norm()};
-    const std::array<double, 3> r2 =
-        m_same_foci ? r1
-                    : std::array<double, 3>{(tri.p0 - f2).norm(), (tri.p1 - f2).norm(),
-                                            (tri.p2 - f2).norm()};
-    const std::array<double, 3> d{r1[0] + r2[0], r1[1] + r2[1], r1[2] + r2[2]};
-    ts.strip = strip_fits(i, r1, r2, d) ? 1 : 0;
+    const VertexDistances vd = vertex_distances(i);
+    ts.strip = strip_fits(i, vd.r1, vd.r2, vd.d) ? 1 : 0;
   }
   return ts.strip > 0;
 }

@@ -327,6 +327,10 @@ class EllipsoidalConnection {
                     ConnectionSample* out) const;
   double strip_pdf(std::size_t i, int k, const Vec3& x) const;
 
+  struct VertexDistances {
+    std::array<double, 3> r1, r2, d;  // to f1, to f2, and their sums (the path lengths)
+  };
+  VertexDistances vertex_distances(std::size_t i) const;
   void model_tau(std::size_t i);
   bool small_against_foci(std::size_t i, const std::array<double, 3>& r1,
                           const std::array<double, 3>& r2) const;
