@@ -293,7 +293,10 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   // at an allocation is in rel L2 (11 %) more than in the tail (4 %). Revision 25 (the strips,
   // whose samples vary less, and kSampleRelVariance 0.1): plain 1.51 % / 0.209, guide 1.49 % /
   // 0.203, proportional 0.88 % / 0.465, guide + proportional 0.75 % / 0.312, guide + deviation
-  // 0.74 % / 0.296: the deviation allocation's tail 5 % lighter at the same rel L2.
+  // 0.74 % / 0.296: the deviation allocation's tail 5 % lighter at the same rel L2. Revision 26
+  // (the pick weights' bubble, closer to each triangle's area in a bin, which helps the uniform
+  // allocation most): plain 1.26 % / 0.206, guide 1.23 % / 0.201, proportional 0.84 % / 0.470,
+  // guide + proportional 0.74 % / 0.320, guide + deviation 0.67 % / 0.291.
   // docs/rendering.md "Sample allocation" has the full-size numbers.
   auto config = [](const std::string& keys) {
     return parse(low_res_bunny(16, "method: ellipsoidal, samples: 8" + keys, 320),
@@ -310,7 +313,7 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
       plain.rel_l2, plain.p999, guide.rel_l2, guide.p999, prop.rel_l2, prop.p999, both_prop.rel_l2,
       both_prop.p999, both.rel_l2, both.p999);
   EXPECT_LT(guide.rel_l2, 1.05 * plain.rel_l2);
-  EXPECT_LT(prop.rel_l2, 0.6 * plain.rel_l2);
+  EXPECT_LT(prop.rel_l2, 0.7 * plain.rel_l2);
   EXPECT_LT(both_prop.rel_l2, 0.95 * prop.rel_l2);
   EXPECT_LT(both_prop.p999, prop.p999);
   EXPECT_LT(both.rel_l2, 0.6 * plain.rel_l2);

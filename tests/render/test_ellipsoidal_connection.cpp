@@ -315,18 +315,17 @@ TEST(ConnectionCulling, QueryKeepsExactlyTheFacesTheRuleKeeps) {
 namespace ellipsis {
 namespace {
 
-// A small triangle's pick weights across its bins (render/ellipsoidal_connection.h: the tent with
-// its peak lowered for the path length's convexity, times small_patch_falloff) against the bins'
-// true shares of a confocal three-bounce integrand, f = (z / r)^2 (n.x / r)^2 / r^4 for a focus at
-// the origin on a wall facing +z (the wall's and the triangle's cosines over the two segments),
-// integrated over the triangle by a fine midpoint grid; and the bins' exact area shares (what a
-// perfect area model without the fall would give) against the same truth. 24 random triangles,
-// 2-4 cm across, 0.5-1 m away, tilted at random, facing the focus at cosines 0.2-0.8 (so that the
-// path length's minimum is at a vertex, where the tent fits), bins of 5 mm.
-// The tent triangles' pick weights per bin against the integrand's share of each bin (brute
-// force on a fine grid), at 5 mm bins (spans of a few bins) and at 0.5 mm (spans of tens, across
-// the chunks of 16 bins EllipsoidalConnection::tent_bins works in): mean relative L2 of the
-// shares.
+// A small triangle's pick weights across its bins (render/ellipsoidal_connection.h: the area
+// share of the bubble under the interpolant, render/bulge_cdf.h, times small_patch_falloff) against
+// the bins' true shares of a confocal three-bounce integrand, f = (z / r)^2 (n.x / r)^2 / r^4 for a
+// focus at the origin on a wall facing +z (the wall's and the triangle's cosines over the two
+// segments), integrated over the triangle by a fine midpoint grid; and the bins' exact area shares
+// (what a perfect area model without the fall would give) against the same truth. 24 random
+// triangles, 2-4 cm across, 0.5-1 m away, tilted at random, facing the focus at cosines 0.2-0.8 (so
+// that the path length's minimum is at a vertex, where the tent fits), bins of 5 mm. The tent
+// triangles' pick weights per bin against the integrand's share of each bin (brute force on a fine
+// grid), at 5 mm bins (spans of a few bins) and at 0.5 mm (spans of tens, across the chunks of 16
+// bins EllipsoidalConnection::tent_bins works in): mean relative L2 of the shares.
 std::pair<double, double> tent_share_errors(double dt, int grid) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -398,15 +397,17 @@ std::pair<double, double> tent_share_errors(double dt, int grid) {
 }
 
 TEST(ConnectionTent, PickWeightsFollowTheIntegrandAcrossBins) {
-  // Measured (mean relative L2 of the shares) at 5 mm: the model 1.15 %, the exact area 3.04 %;
-  // the tent without the fall 3.43 %, without the lowered peak 1.23 %, with neither and the
-  // overlap floor at 5 % (sampler revision 17) 4.21 %.
+  // Measured (mean relative L2 of the shares) at 5 mm: the model 1.36 % (with the shifted tent's
+  // shares instead of the bubble's, sampler revision 25: 1.15 %; the bubble is closer to the area
+  // and gives less error in renders, docs/rendering.md), the exact area 3.04 %; the tent without
+  // the fall 3.43 %, without the lowered peak 1.23 %, with neither and the overlap floor at 5 %
+  // (sampler revision 17) 4.21 %.
   const auto [model, area] = tent_share_errors(0.005, 600);
   EXPECT_LT(model, 0.5 * area);
   EXPECT_LT(model, 0.02);
   const auto [fine_model, fine_area] = tent_share_errors(0.0005, 1500);
   EXPECT_LT(fine_model, 0.5 * fine_area);
-  EXPECT_LT(fine_model, 0.025);  // measured 1.41 %, the exact area 3.10 %
+  EXPECT_LT(fine_model, 0.025);  // measured 1.35 % (revision 25: 1.41 %), the exact area 3.10 %
 }
 
 // The measured-rate model where a triangle's minimum lies on an edge just short of a vertex (the

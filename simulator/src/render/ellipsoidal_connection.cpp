@@ -45,6 +45,18 @@ constexpr double kTentMinGap = 0.1;
 // the quadratic, every vertex moved: 1.05 % at half, 1.10 % whole. Exact area shares from
 // area_below instead of the tent's: 1.02 % in 2.3x the time.)
 constexpr double kTentPeakShift = 0.5;
+// The pick weights take a tent triangle's area share in a bin from the bubble instead
+// (render/bulge_cdf.h): the interpolant's tent CDF plus, to first order in the deficits, the area
+// the bubble brings below each level. On a 2 x 2 bunny scan the exact share over it lies within
+// 0.9977-1.018 for 98 % of the (triangle, bin) pairs, 0.919-1.087 over the shifted tent's. Where
+// the first order is not trusted (BulgeCdf::kTrust: near-level edges, where a bin's share can come
+// out at or near 0 while the exact one is 10^5 x that), this share of the shifted tent's mass is
+// the floor. 32 x 32 bunny at 6 samples (4 seeds against a 512-sample reference): rel L2 0.856 %
+// with the shifted tent, with the bubble 0.807 / 0.800 / 0.796 / 0.823 % at a floor of 0.1 / 0.25
+// / 0.5 / 1 (in every bin), 0.796 % with the floor only in the untrusted triangles (at kTrust 0.25
+// and 0.5 alike), 0.794 % with area_below's exact shares (0.920 % without a floor, 1.022 % with
+// the unshifted tent alone).
+constexpr double kBulgeTentFloor = 0.5;
 // Uniform share of the tau density: 2 x the relative deficit of the tent (tuned on the bunny;
 // any value in (0, 1] keeps the estimate unbiased), between 2 % and 1. It was 4 before the
 // tent's peak was lowered (kTentPeakShift); with the lowered peak, on the bunny at 8 samples
@@ -292,16 +304,25 @@ void EllipsoidalConnection::model_tau(std::size_t i) {
     return;
   }
   // The edges' midpoint deficits: the uniform share grows with the largest relative to the
-  // tent's width, and the tent's middle vertex is lowered by kTentPeakShift x their sum.
+  // tent's width, the tent's middle vertex is lowered by kTentPeakShift x their sum, and the pick
+  // weights' bubble (BulgeCdf) takes each between the vertices in increasing path length.
   const auto& l2 = m_mesh.slot_edge_length2[slot];
   double worst = 0.0, sum = 0.0;
+  std::array<double, 3> deficit;  // edge e joins vertices e and e + 1
   for (int e = 0; e < 3; ++e) {
     const int a = e, b = (e + 1) % 3;
     const double d1 = distance_deficit(l2[e], r1[a], r1[b]);
-    const double deficit = d1 + (m_same_foci ? d1 : distance_deficit(l2[e], r2[a], r2[b]));
-    worst = std::max(worst, deficit);
-    sum += deficit;
+    deficit[std::size_t(e)] = d1 + (m_same_foci ? d1 : distance_deficit(l2[e], r2[a], r2[b]));
+    worst = std::max(worst, deficit[std::size_t(e)]);
+    sum += deficit[std::size_t(e)];
   }
+  // The edge between two vertices is the one that does not touch the third: opposite[v].
+  const std::array<double, 3> opposite = {deficit[1], deficit[2], deficit[0]};
+  const std::uint8_t order = vertex_order(d);
+  ts.bulge01 = opposite[std::size_t((order >> 4) & 3)];
+  ts.bulge12 = opposite[std::size_t(order & 3)];
+  ts.bulge02 = opposite[std::size_t((order >> 2) & 3)];
+  ts.strip_g1 = g1;
   ts.tent = Tent(g0, std::max(g0, g1 - kTentPeakShift * sum), g2);
   ts.beta = std::clamp(kBetaGain * worst / width, kBetaMin, 1.0);
 }
@@ -390,15 +411,31 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
 }
 
 // Tent triangle i's candidates in bins ka..kb: the weight of a bin is the importance times the
-// tent's mass in the bin's overlap with the exact range, with the floor and the gap share, times
-// the integrand's fall from the tent's mean tau (the path length's over the triangle, to first
-// order) to the bin's middle (small_patch_falloff). Done in chunks of kTentChunk bins, each in
-// three loops: the bins' overlaps and falls (which the compiler vectorizes), the tent's CDF at
-// their upper ends, then the weights, whose lower CDF is the previous bin's upper one. The same
-// expressions as one loop over the bins, so the same bits; BM_ConnectionSetup's median 244 ->
-// 224 us over seven alternating runs (docs/bench.md, "late night").
+// bubble's mass (BulgeCdf) in the bin's overlap with the exact range, with the floor and the gap
+// share, times the integrand's fall from the tent's mean tau (the path length's over the
+// triangle, to first order) to the bin's middle (small_patch_falloff). Done in chunks of
+// kTentChunk bins, each in three loops: the bins' overlaps and falls (which the compiler
+// vectorizes), the CDF at their upper ends, then the weights, whose lower CDF is the previous
+// bin's upper one (the same expressions as one loop over the bins, so the same bits;
+// BM_ConnectionSetup's median 244 -> 224 us over seven alternating runs, docs/bench.md, "late
+// night").
 void EllipsoidalConnection::tent_bins(std::size_t i, int ka, int kb, int k0, double inv_span,
                                       double* bin_weight, double* bin_weight_all) {
+  if (ka > kb) return;
+  const TriangleState& ts = m_tri[i];
+  const BulgeCdf bulge(ts.tent.g0, ts.strip_g1, ts.tent.g2, ts.bulge01, ts.bulge12, ts.bulge02);
+  if (bulge.trusted)
+    tent_weights<false>(i, ka, kb, k0, inv_span, bulge, bin_weight, bin_weight_all);
+  else
+    tent_weights<true>(i, ka, kb, k0, inv_span, bulge, bin_weight, bin_weight_all);
+}
+
+// tent_bins' loops; kFloored (the bubble not trusted): a bin's mass at least kBulgeTentFloor x
+// the shifted tent's.
+template <bool kFloored>
+void EllipsoidalConnection::tent_weights(std::size_t i, int ka, int kb, int k0, double inv_span,
+                                         const BulgeCdf& bulge, double* bin_weight,
+                                         double* bin_weight_all) {
   const TriangleState& ts = m_tri[i];
   const PathLengthRange& r = m_ranges[i];
   // A copy: the weights' loop stores through m_cands and the bin sums, which the compiler cannot
@@ -406,9 +443,10 @@ void EllipsoidalConnection::tent_bins(std::size_t i, int ka, int kb, int k0, dou
   // bunny's 1-sample pass).
   const Tent tent = ts.tent;
   const double tau_c = (tent.g0 + tent.g1 + tent.g2) / 3.0;
-  if (ka > kb) return;
-  double cdf_lo = tent.cdf(std::max(std::max(0.0, m_t0 + ka * m_dt), r.min));
+  const double t_first = std::max(std::max(0.0, m_t0 + ka * m_dt), r.min);
+  double cdf_lo = bulge(t_first), tent_lo = kFloored ? tent.cdf(t_first) : 0.0;
   double lo[kTentChunk], hi[kTentChunk], len[kTentChunk], fall[kTentChunk], cdf_hi[kTentChunk];
+  double tent_hi[kTentChunk];
   for (int first = ka; first <= kb; first += kTentChunk) {
     const int n = std::min(kTentChunk, kb - first + 1);
     for (int m = 0; m < n; ++m) {
@@ -419,20 +457,19 @@ void EllipsoidalConnection::tent_bins(std::size_t i, int ka, int kb, int k0, dou
       len[m] = std::max(0.0, hi[m] - lo[m]);  // 0: touches the bin in one tau, no measure
       fall[m] = small_patch_falloff(tau_c, 0.5 * (lo[m] + hi[m]));
     }
+    for (int m = 0; m < n; ++m) cdf_hi[m] = bulge(hi[m]);
+    if (kFloored)
+      for (int m = 0; m < n; ++m) tent_hi[m] = tent.cdf(hi[m]);
     for (int m = 0; m < n; ++m) {
-      // Tent::cdf with its ends as clamps (the same values), which leaves selects the compiler
-      // vectorizes.
-      const double t = hi[m], tl = std::max(t, tent.g0), th = std::min(t, tent.g2);
-      const double rise = (tl - tent.g0) * (tl - tent.g0) * tent.r0;
-      const double descent = 1.0 - (tent.g2 - th) * (tent.g2 - th) * tent.r1;
-      const double v = t < tent.g1 ? rise : descent;
-      cdf_hi[m] = t <= tent.g0 ? 0.0 : v;
-    }
-    for (int m = 0; m < n; ++m) {
-      const double share = ((cdf_hi[m] - cdf_lo) + kTentOverlapFloor * (len[m] * inv_span) +
+      double mass = std::max(0.0, cdf_hi[m] - cdf_lo);  // 0: rounding where it is level
+      cdf_lo = cdf_hi[m];
+      if (kFloored) {
+        mass = std::max(mass, kBulgeTentFloor * (tent_hi[m] - tent_lo));
+        tent_lo = tent_hi[m];
+      }
+      const double share = (mass + kTentOverlapFloor * (len[m] * inv_span) +
                             gap_share(lo[m], hi[m], tent.g0, inv_span)) *
                            fall[m];
-      cdf_lo = cdf_hi[m];
       const double w = len[m] > 0.0 ? ts.importance * share : 0.0;
       const std::size_t b = std::size_t(first + m - k0);
       bin_weight[b] += w;
@@ -489,8 +526,8 @@ const SectionSetup& EllipsoidalConnection::setup_of(std::size_t i) {
   return m_setups[std::size_t(ts.setup)];
 }
 
-// The same numbers build() computed for this candidate's weight (same expressions, so the same
-// bits): the candidates store only what every one of them needs.
+// The tau sampler's numbers for candidate i in bin k (its tent's mass there, not the pick weight's
+// bubble): the candidates store only what every one of them needs.
 EllipsoidalConnection::Overlap EllipsoidalConnection::overlap(std::size_t i, int k) const {
   const TriangleState& ts = m_tri[i];
   const PathLengthRange& r = m_ranges[i];

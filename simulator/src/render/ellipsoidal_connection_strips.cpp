@@ -25,16 +25,15 @@ namespace {
 // at 1 (the bound is loose: it takes the gradient's turn over the whole diameter).
 constexpr double kStripMaxTurn = 0.9;
 
-// The three vertex values' order, packed two bits per rank.
-std::uint8_t sorted_order(const std::array<double, 3>& d) {
+}  // namespace
+
+std::uint8_t EllipsoidalConnection::vertex_order(const std::array<double, 3>& d) {
   int o[3] = {0, 1, 2};
   if (d[o[0]] > d[o[1]]) std::swap(o[0], o[1]);
   if (d[o[1]] > d[o[2]]) std::swap(o[1], o[2]);
   if (d[o[0]] > d[o[1]]) std::swap(o[0], o[1]);
   return std::uint8_t(o[0] | (o[1] << 2) | (o[2] << 4));
 }
-
-}  // namespace
 
 // Whether triangle i is sampled in strips, and if so its vertex order and the interpolant's
 // middle value. Along a line s = const, d tau / dt = grad(tau) . dx/dt, and grad(lin) . dx/dt = 1.
@@ -48,7 +47,7 @@ bool EllipsoidalConnection::strip_fits(std::size_t i, const std::array<double, 3
                                        const std::array<double, 3>& r2,
                                        const std::array<double, 3>& d) {
   TriangleState& ts = m_tri[i];
-  const std::uint8_t order = sorted_order(d);
+  const std::uint8_t order = vertex_order(d);
   ts.strip_order = order;
   ts.strip_g1 = d[(order >> 2) & 3];
   const PathLengthRange& range = m_ranges[i];

@@ -49,6 +49,7 @@
 #include "ellipsis/geometry/bvh.h"
 #include "ellipsis/geometry/bvh_query.h"
 #include "ellipsis/geometry/ellipse_section.h"
+#include "ellipsis/render/bulge_cdf.h"
 
 namespace ellipsis {
 
@@ -297,10 +298,13 @@ class EllipsoidalConnection {
     // Sampled by area in its strips (sample_strip): 1 where its path length rises along every
     // line of the strip parametrization (strip_fits), 0 where not, -1 until its first pick
     // (is_strip); its vertices' order by path length (two bits per rank) and the interpolant's
-    // middle value.
+    // middle value (model_tau sets the latter for every tent triangle: BulgeCdf's).
     std::int8_t strip = 0;
     std::uint8_t strip_order = 0;
     double strip_g1 = 0;
+    // A tent triangle's edge deficits between its vertices in increasing path length (q0 q1,
+    // q1 q2, q0 q2): the quadratic's bubble under the interpolant (bulge_cdf).
+    double bulge01 = 0, bulge12 = 0, bulge02 = 0;
   };
   // The strip sampler (ellipsoidal_connection_strips.cpp): a strip triangle in bin k, its
   // vertices in increasing path length, the area density over the levels of the linear
@@ -315,6 +319,8 @@ class EllipsoidalConnection {
     Vec3 kink, lower, upper;
   };
   bool is_strip(std::size_t i);
+  // The three vertex values' order, packed two bits per rank (lowest first).
+  static std::uint8_t vertex_order(const std::array<double, 3>& d);
   bool strip_fits(std::size_t i, const std::array<double, 3>& r1, const std::array<double, 3>& r2,
                   const std::array<double, 3>& d);
   void strip_of(std::size_t i, int k, Strip* st) const;
@@ -366,6 +372,9 @@ class EllipsoidalConnection {
                   double* bin_weight, double* bin_weight_all);
   // build_bins for a tent triangle, ka..kb its bins in the window, in chunks of kTentChunk.
   static constexpr int kTentChunk = 16;
+  template <bool kFloored>
+  void tent_weights(std::size_t i, int ka, int kb, int k0, double inv_span, const BulgeCdf& bulge,
+                    double* bin_weight, double* bin_weight_all);
   void tent_bins(std::size_t i, int ka, int kb, int k0, double inv_span, double* bin_weight,
                  double* bin_weight_all);
   static void add_span(int k_first, int k_last, int k0, int k1, std::uint32_t* offsets);
