@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ellipsis/core/vector_clones.h"
 #include "ellipsis/geometry/arc_sampling.h"
 #include "ellipsis/geometry/closest_point.h"
 
@@ -410,32 +411,12 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
   }
 }
 
-// Tent triangle i's candidates in bins ka..kb: the weight of a bin is the importance times the
-// bubble's mass (BulgeCdf) in the bin's overlap with the exact range, with the floor and the gap
-// share, times the integrand's fall from the tent's mean tau (the path length's over the
-// triangle, to first order) to the bin's middle (small_patch_falloff). Done in chunks of
-// kTentChunk bins, each in three loops: the bins' overlaps and falls (which the compiler
-// vectorizes), the CDF at their upper ends, then the weights, whose lower CDF is the previous
-// bin's upper one (the same expressions as one loop over the bins, so the same bits;
-// BM_ConnectionSetup's median 244 -> 224 us over seven alternating runs, docs/bench.md, "late
-// night").
-void EllipsoidalConnection::tent_bins(std::size_t i, int ka, int kb, int k0, double inv_span,
-                                      double* bin_weight, double* bin_weight_all) {
-  if (ka > kb) return;
-  const TriangleState& ts = m_tri[i];
-  const BulgeCdf bulge(ts.tent.g0, ts.strip_g1, ts.tent.g2, ts.bulge01, ts.bulge12, ts.bulge02);
-  if (bulge.trusted)
-    tent_weights<false>(i, ka, kb, k0, inv_span, bulge, bin_weight, bin_weight_all);
-  else
-    tent_weights<true>(i, ka, kb, k0, inv_span, bulge, bin_weight, bin_weight_all);
-}
-
 // tent_bins' loops; kFloored (the bubble not trusted): a bin's mass at least kBulgeTentFloor x
 // the shifted tent's.
 template <bool kFloored>
-void EllipsoidalConnection::tent_weights(std::size_t i, int ka, int kb, int k0, double inv_span,
-                                         const BulgeCdf& bulge, double* bin_weight,
-                                         double* bin_weight_all) {
+[[gnu::always_inline]] inline void EllipsoidalConnection::tent_weights(
+    std::size_t i, int ka, int kb, int k0, double inv_span, const BulgeCdf& bulge,
+    double* bin_weight, double* bin_weight_all) {
   const TriangleState& ts = m_tri[i];
   const PathLengthRange& r = m_ranges[i];
   // A copy: the weights' loop stores through m_cands and the bin sums, which the compiler cannot
@@ -477,6 +458,29 @@ void EllipsoidalConnection::tent_weights(std::size_t i, int ka, int kb, int k0, 
       bin_weight_all[b] += w * ts.inv_visible_share;
     }
   }
+}
+
+// Tent triangle i's candidates in bins ka..kb: the weight of a bin is the importance times the
+// bubble's mass (BulgeCdf) in the bin's overlap with the exact range, with the floor and the gap
+// share, times the integrand's fall from the tent's mean tau (the path length's over the
+// triangle, to first order) to the bin's middle (small_patch_falloff). Done in chunks of
+// kTentChunk bins, each in three loops: the bins' overlaps and falls (which the compiler
+// vectorizes), the CDF at their upper ends, then the weights, whose lower CDF is the previous
+// bin's upper one (the same expressions as one loop over the bins, so the same bits;
+// BM_ConnectionSetup's median 244 -> 224 us over seven alternating runs, docs/bench.md, "late
+// night"). Compiled for AVX2 beside the baseline (ELLIPSIS_VECTOR_CLONES, tent_weights inlined
+// into each clone): the 32 x 32 bunny's 1-sample pass 2,830 -> 2,670 M instructions, the same
+// bits.
+ELLIPSIS_VECTOR_CLONES void EllipsoidalConnection::tent_bins(std::size_t i, int ka, int kb, int k0,
+                                                             double inv_span, double* bin_weight,
+                                                             double* bin_weight_all) {
+  if (ka > kb) return;
+  const TriangleState& ts = m_tri[i];
+  const BulgeCdf bulge(ts.tent.g0, ts.strip_g1, ts.tent.g2, ts.bulge01, ts.bulge12, ts.bulge02);
+  if (bulge.trusted)
+    tent_weights<false>(i, ka, kb, k0, inv_span, bulge, bin_weight, bin_weight_all);
+  else
+    tent_weights<true>(i, ka, kb, k0, inv_span, bulge, bin_weight, bin_weight_all);
 }
 
 // Candidates per bin from the candidates' bin spans, as a difference array (two updates per
