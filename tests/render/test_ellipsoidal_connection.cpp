@@ -458,3 +458,53 @@ TEST(ConnectionRates, EdgeMinimumNearAVertexKeepsTheWeightsNearTheArea) {
 
 }  // namespace
 }  // namespace ellipsis
+
+namespace ellipsis {
+namespace {
+
+// A tent triangle whose lowest edge is nearly level in path length (its two ends 50 um apart in
+// path length, its midpoint ~115 um below them: the case of a 64-sample bunny render's worst
+// bins). Its range starts on that edge, below the lowest vertex value g0; the first bin holds a
+// sliver of it (and takes the measured rates), the second the rest of the gap below g0 and most
+// of the triangle, and there tau comes from the tent's mixture. Just below g0 the area density
+// is near the tent's peak (the whole edge bulges below it), so a density uniform over the whole
+// bin put samples there at up to 49x their bin's mean weight (relative spread 0.76, sampler
+// revision 26); uniform over the gap alone the largest is 1.74x (spread 0.046). The weights' mean
+// is the exact area in the bin.
+TEST(ConnectionTent, ANearLevelLowestEdgeKeepsTheWeightsBelowG0Bounded) {
+  const double z = 0.8675;
+  const std::vector<Vec3> v{Vec3(-0.01, 0, z), Vec3(0.01, 0, z + 2.5e-5), Vec3(0, 0.02, z + 0.01)};
+  const PathLengthBvh bvh = PathLengthBvh::from_mesh(v, {{0, 1, 2}});
+  const ConnectionMesh mesh(bvh);
+  EllipsoidalConnection conn(mesh);
+  const Vec3 f(0, 0, 0);
+  const PathLengthRange r = path_length_range(f, f, bvh.triangle(0));
+  const double g0 = 2.0 * v[0].norm();
+  ASSERT_GT(g0 - r.min, 5e-5);                        // a gap below the lowest vertex value
+  const double dt = 0.004, tau0 = r.min - dt + 1e-5;  // bin 0 ends 10 um past the range's start
+  ASSERT_EQ(conn.query(f, f, tau0, dt, 0, 1), 1u);
+  conn.set_importance(0, 1.0, true);
+  conn.build();
+  const SectionSetup st = prepare_section(Foci(f, f), bvh.triangle(0));
+  const double area =
+      area_below(st, tau0 + 2.0 * dt - 2.0 * st.h) - area_below(st, tau0 + dt - 2.0 * st.h);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  constexpr int kN = 200000;
+  double sum = 0, sum2 = 0, largest = 0;
+  for (int i = 0; i < kN; ++i) {
+    ConnectionSample smp;
+    const double w = conn.sample(1, u(rng), u(rng), &smp) ? smp.inv_pdf / area : 0.0;
+    sum += w;
+    sum2 += w * w;
+    largest = std::max(largest, w);
+  }
+  const double mean = sum / kN, spread = std::sqrt(sum2 / kN - mean * mean);
+  std::printf("near-level lowest edge: area estimate %.5f, relative spread %.3f, largest %.2f\n",
+              mean, spread, largest);
+  EXPECT_NEAR(mean, 1.0, 5.0 * spread / std::sqrt(double(kN)));
+  EXPECT_LT(largest, 5.0);
+}
+
+}  // namespace
+}  // namespace ellipsis

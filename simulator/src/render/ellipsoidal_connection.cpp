@@ -546,7 +546,14 @@ EllipsoidalConnection::Overlap EllipsoidalConnection::overlap(std::size_t i, int
     const double inv_span = 1.0 / std::max(r.max - r.min, 1e-300);
     const double gap = gap_share(o.lo, hi, ts.tent.g0, inv_span);
     const double weight = o.tent_mass + kTentOverlapFloor * o.len * inv_span + gap;
-    o.beta = o.tent_mass > 0.0 ? std::max(ts.beta, weight > 0.0 ? gap / weight : 0.0) : 1.0;
+    // The part below g0 takes its share of the weight as a density uniform over itself, not
+    // over the whole overlap: spread over the bin it was 1 / beta times too thin there (20x on
+    // the bunny), and where the lowest edge is nearly level in path length (g1 - g0 below its
+    // deficit) the true density below g0 is near the tent's peak, so a sample there carried 29x
+    // the weight of its triangle's other samples in the bin (docs/bench.md, "late morning").
+    o.gap = std::max(0.0, std::min(hi, ts.tent.g0) - o.lo);
+    o.gamma = o.tent_mass > 0.0 && weight > 0.0 && o.gap > 0.0 ? gap / weight : 0.0;
+    o.beta = o.tent_mass > 0.0 ? ts.beta : 1.0;
   }
   return o;
 }
@@ -554,9 +561,10 @@ EllipsoidalConnection::Overlap EllipsoidalConnection::overlap(std::size_t i, int
 double EllipsoidalConnection::pdf_tau(const TriangleState& ts, const Overlap& o, double tau) const {
   // Uniform share of the tau density in this bin (overlap()).
   const double beta = o.beta;
-  if (!(beta < 1.0)) return beta / o.len;
   if (o.rate >= 0) return beta / o.len + (1.0 - beta) * rate_density(o, tau) / o.rate_mass;
-  return beta / o.len + (1.0 - beta) * ts.tent.pdf(tau) / o.tent_mass;
+  const double in_gap = o.gamma > 0.0 && tau < o.lo + o.gap ? o.gamma / o.gap : 0.0;
+  if (!(beta < 1.0)) return in_gap + (1.0 - o.gamma) * beta / o.len;
+  return in_gap + (1.0 - o.gamma) * (beta / o.len + (1.0 - beta) * ts.tent.pdf(tau) / o.tent_mass);
 }
 
 bool EllipsoidalConnection::sample(int k, double u, double u_arc, ConnectionSample* out) {
@@ -610,15 +618,19 @@ bool EllipsoidalConnection::sample_triangle(std::uint32_t c0, std::uint32_t c1, 
   apply_rate_model(j, &o);
   const double beta = o.beta;
   // tau from the density pdf_tau: the measured rates (their uniform share built in, beta = 0),
-  // or the mixture beta * uniform + (1 - beta) * tent, restricted to the overlap. (Inverting the
+  // or the mixture gamma * uniform below g0 + (1 - gamma) (beta * uniform + (1 - beta) * tent),
+  // restricted to the overlap. (Inverting the
   // tent's mixture as one density, as the rates are, changed nothing measurable on the bunny.)
   double tau;
+  const double vg = o.gamma > 0.0 ? std::max(0.0, v - o.gamma) / (1.0 - o.gamma) : v;
   if (o.rate >= 0) {
     tau = std::clamp(sample_rate_model(o, v), o.lo, o.lo + o.len);
-  } else if (v < beta) {
-    tau = o.lo + (v / beta) * o.len;
+  } else if (v < o.gamma) {
+    tau = o.lo + (v / o.gamma) * o.gap;
+  } else if (vg < beta) {
+    tau = o.lo + (vg / beta) * o.len;
   } else {
-    const double w = (v - beta) / (1.0 - beta);
+    const double w = (vg - beta) / (1.0 - beta);
     tau = std::clamp(ts.tent.inverse(o.tent_lo + w * o.tent_mass), o.lo, o.lo + o.len);
   }
   const double ptau = pdf_tau(ts, o, tau);

@@ -101,6 +101,7 @@ void EllipsoidalConnection::apply_rate_model(std::uint32_t j, Overlap* o) {
   o->rate_floor = mass > 0.0 ? kRateUniform / (1.0 - kRateUniform) * mass / len : 0.0;
   o->rate_mass = mass + o->rate_floor * len;
   o->beta = 0.0;
+  o->gamma = 0.0;       // the rates' first piece rises from the range's start: no gap branch
   if (!(mass > 0.0)) {  // the nodes measured nothing (tangencies): the uniform density
     o->rate = -1;
     o->beta = 1.0;

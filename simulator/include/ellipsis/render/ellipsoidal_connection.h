@@ -242,6 +242,9 @@ class EllipsoidalConnection {
     double lo = 0, len = 0;             // [lo, lo + len]
     double tent_lo = 0, tent_mass = 0;  // tent CDF at lo, and its mass over the overlap
     double beta = 1;                    // uniform share of the tau density in this bin
+    // The overlap's part below a tent's lowest vertex value, [lo, lo + gap), and the share gamma
+    // of the tau density uniform over it (the rest: beta and the tent, as above).
+    double gap = 0, gamma = 0;
     // The measured-rate model (ellipsoidal_connection_rates.cpp), where the tent fits badly:
     // dA/dtau times the integrand's fall with tau at kRateNodes taus of the overlap, piecewise
     // linear between them, the first piece rising as a square root where the section is born
