@@ -410,6 +410,32 @@ TEST(ConnectionTent, PickWeightsFollowTheIntegrandAcrossBins) {
   EXPECT_LT(fine_model, 0.025);  // measured 1.35 % (revision 25: 1.41 %), the exact area 3.10 %
 }
 
+// A bin's sample weights over `area` (the exact area in the bin): their mean, relative spread
+// and largest value over n samples, and how many draws found no point.
+struct WeightStats {
+  double mean = 0, spread = 0, largest = 0;
+  int failed = 0;
+};
+WeightStats bin_weights(EllipsoidalConnection& conn, int k, double area, std::uint64_t seed,
+                        int n) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double sum = 0, sum2 = 0;
+  WeightStats ws;
+  for (int i = 0; i < n; ++i) {
+    ConnectionSample smp;
+    const bool ok = conn.sample(k, u(rng), u(rng), &smp);
+    ws.failed += ok ? 0 : 1;
+    const double w = ok ? smp.inv_pdf / area : 0.0;
+    sum += w;
+    sum2 += w * w;
+    ws.largest = std::max(ws.largest, w);
+  }
+  ws.mean = sum / n;
+  ws.spread = std::sqrt(sum2 / n - ws.mean * ws.mean);
+  return ws;
+}
+
 // The measured-rate model where a triangle's minimum lies on an edge just short of a vertex (the
 // case of a bunny render's worst bin at one sample): a triangle 2 cm across facing a confocal
 // focus 0.573 m away, the foot of the focus' perpendicular 1 mm outside its first edge and 1.5 mm
@@ -424,7 +450,8 @@ TEST(ConnectionRates, EdgeMinimumNearAVertexKeepsTheWeightsNearTheArea) {
   const double z = 0.573;
   const std::vector<Vec3> v{Vec3(-0.0015, 0.001, z), Vec3(0.0185, 0.001, z), Vec3(0.005, 0.02, z)};
   const PathLengthBvh bvh = PathLengthBvh::from_mesh(v, {{0, 1, 2}});
-  const ConnectionMesh mesh(bvh);
+  ConnectionMesh mesh(bvh);
+  mesh.strips = false;  // its whole range is in one bin: the strips would draw it by area
   EllipsoidalConnection conn(mesh);
   const Vec3 f(0, 0, 0);
   const double tau0 = 2.0 * z, dt = 0.002;  // the range is [2z + 1.7e-6, 2z + 7.4e-4]
@@ -432,35 +459,19 @@ TEST(ConnectionRates, EdgeMinimumNearAVertexKeepsTheWeightsNearTheArea) {
   conn.set_importance(0, 1.0, true);
   conn.build();
   const double area = bvh.triangle(0).area();
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   constexpr int kN = 200000;
-  double sum = 0, sum2 = 0, largest = 0;
-  for (int i = 0; i < kN; ++i) {
-    ConnectionSample smp;
-    ASSERT_TRUE(conn.sample(0, u(rng), u(rng), &smp));
-    const double w = smp.inv_pdf / area;
-    sum += w;
-    sum2 += w * w;
-    largest = std::max(largest, w);
-  }
-  const double mean = sum / kN, spread = std::sqrt(sum2 / kN - mean * mean);
-  std::printf("area estimate %.5f of the area, relative spread %.3f, largest weight %.2f\n", mean,
-              spread, largest);
+  const WeightStats ws = bin_weights(conn, 0, area, 5, kN);
+  EXPECT_EQ(ws.failed, 0);
+  std::printf("area estimate %.5f of the area, relative spread %.3f, largest weight %.2f\n",
+              ws.mean, ws.spread, ws.largest);
   // Measured: mean 1.0001, spread 0.122, largest 1.42 with the first piece ending at the vertex;
   // spread 0.342, largest 5.76 with the even first piece (sampler revision 19). (The far
   // triangle's cases above, a minimum 1e-4 below the vertex in a 4 cm range: their area
   // estimates' standard error 4.1e-8 -> 7.6e-10.)
-  EXPECT_NEAR(mean, 1.0, 5.0 * spread / std::sqrt(double(kN)));
-  EXPECT_LT(spread, 0.2);
-  EXPECT_LT(largest, 3.0);
+  EXPECT_NEAR(ws.mean, 1.0, 5.0 * ws.spread / std::sqrt(double(kN)));
+  EXPECT_LT(ws.spread, 0.2);
+  EXPECT_LT(ws.largest, 3.0);
 }
-
-}  // namespace
-}  // namespace ellipsis
-
-namespace ellipsis {
-namespace {
 
 // A tent triangle whose lowest edge is nearly level in path length (its two ends 50 um apart in
 // path length, its midpoint ~115 um below them: the case of a 64-sample bunny render's worst
@@ -488,22 +499,12 @@ TEST(ConnectionTent, ANearLevelLowestEdgeKeepsTheWeightsBelowG0Bounded) {
   const SectionSetup st = prepare_section(Foci(f, f), bvh.triangle(0));
   const double area =
       area_below(st, tau0 + 2.0 * dt - 2.0 * st.h) - area_below(st, tau0 + dt - 2.0 * st.h);
-  std::mt19937_64 rng(9);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   constexpr int kN = 200000;
-  double sum = 0, sum2 = 0, largest = 0;
-  for (int i = 0; i < kN; ++i) {
-    ConnectionSample smp;
-    const double w = conn.sample(1, u(rng), u(rng), &smp) ? smp.inv_pdf / area : 0.0;
-    sum += w;
-    sum2 += w * w;
-    largest = std::max(largest, w);
-  }
-  const double mean = sum / kN, spread = std::sqrt(sum2 / kN - mean * mean);
+  const WeightStats ws = bin_weights(conn, 1, area, 9, kN);
   std::printf("near-level lowest edge: area estimate %.5f, relative spread %.3f, largest %.2f\n",
-              mean, spread, largest);
-  EXPECT_NEAR(mean, 1.0, 5.0 * spread / std::sqrt(double(kN)));
-  EXPECT_LT(largest, 5.0);
+              ws.mean, ws.spread, ws.largest);
+  EXPECT_NEAR(ws.mean, 1.0, 5.0 * ws.spread / std::sqrt(double(kN)));
+  EXPECT_LT(ws.largest, 5.0);
 }
 
 }  // namespace
