@@ -619,8 +619,8 @@ bool EllipsoidalConnection::sample_triangle(std::uint32_t c0, std::uint32_t c1, 
   const double beta = o.beta;
   // tau from the density pdf_tau: the measured rates (their uniform share built in, beta = 0),
   // or the mixture gamma * uniform below g0 + (1 - gamma) (beta * uniform + (1 - beta) * tent),
-  // restricted to the overlap. (Inverting the
-  // tent's mixture as one density, as the rates are, changed nothing measurable on the bunny.)
+  // restricted to the overlap. (Inverting the tent's mixture as one density, as the rates are,
+  // changed nothing measurable on the bunny.)
   double tau;
   const double vg = o.gamma > 0.0 ? std::max(0.0, v - o.gamma) / (1.0 - o.gamma) : v;
   if (o.rate >= 0) {

@@ -11,15 +11,15 @@
 //
 // Below g1 that segment runs from the edge q0 q1 (at its fraction a = x / (g1 - g0), x = t - g0)
 // to q0 q2 (at b = x / (g2 - g0)); its barycentric coordinates are linear in the fraction along
-// it, and the means of (1 - s)^2, s (1 - s), s^2 over it are 1/3, 1/6, 1/3. So the bubble's mean is
-// x l1 + x^2 l2 with
-//   l1 = (m01 / (g1 - g0) + m02 / (g2 - g0)) / 2,
-//   l2 = -m01 / (3 (g1 - g0)^2) + (m12 - m01 - m02) / (6 (g1 - g0) (g2 - g0)) - m02 / (3 (g2 -
-//   g0)^2),
-// and the density, 2 x / ((g1 - g0) (g2 - g0)), times it makes the CDF x^2 (p + q x) with
-// p = (1 + 8 l1) / ((g1 - g0) (g2 - g0)) and q = 8 l2 / ((g1 - g0) (g2 - g0)). Above g1 the same
-// from q2, with y = g2 - t and m01, m12 swapped: 1 - y^2 (r - s y). Both pieces meet at g1 (the
-// density and the mean are continuous there) and reach 0 at g0 and 1 at g2.
+// it, and the means of (1 - s)^2, s (1 - s), s^2 over it are 1/3, 1/6, 1/3. With il = 1 / (g1 -
+// g0) and iw = 1 / (g2 - g0) the bubble's mean is x l1 + x^2 l2,
+//   l1 = (m01 il + m02 iw) / 2,
+//   l2 = -m01 il^2 / 3 + (m12 - m01 - m02) il iw / 6 - m02 iw^2 / 3,
+// and the interpolant's density there, 2 x il iw, times the bubble (4 x that mean) adds
+// 8 il iw (l1 x^2 + l2 x^3) to the tent's CDF x^2 il iw: the CDF is x^2 (p + q x) with
+// p = (1 + 8 l1) il iw and q = 8 l2 il iw. Above g1 the same from q2, with y = g2 - t and m01, m12
+// swapped: 1 - y^2 (r - s y). Both pieces meet at g1 (the density and the mean are continuous
+// there) and reach 0 at g0 and 1 at g2.
 #pragma once
 
 #include <algorithm>
