@@ -544,15 +544,16 @@ EllipsoidalConnection::Overlap EllipsoidalConnection::overlap(std::size_t i, int
     o.tent_lo = ts.tent.cdf(o.lo);
     o.tent_mass = ts.tent.cdf(hi) - o.tent_lo;
     const double inv_span = 1.0 / std::max(r.max - r.min, 1e-300);
-    const double gap = gap_share(o.lo, hi, ts.tent.g0, inv_span);
-    const double weight = o.tent_mass + kTentOverlapFloor * o.len * inv_span + gap;
-    // The part below g0 takes its share of the weight as a density uniform over itself, not
-    // over the whole overlap: spread over the bin it was 1 / beta times too thin there (20x on
-    // the bunny), and where the lowest edge is nearly level in path length (g1 - g0 below its
-    // deficit) the true density below g0 is near the tent's peak, so a sample there carried 29x
-    // the weight of its triangle's other samples in the bin (docs/bench.md, "late morning").
+    // The part below g0 takes its share of the weight (gap_share's) as a density uniform over
+    // itself, not over the whole overlap: spread over the bin it was 1 / beta times too thin
+    // there (20x on the bunny), and where the lowest edge is nearly level in path length (g1 - g0
+    // below its deficit) the true density below g0 is near the tent's peak, so a sample there
+    // carried 29x the weight of its triangle's other samples in the bin (docs/bench.md, "late
+    // morning").
     o.gap = std::max(0.0, std::min(hi, ts.tent.g0) - o.lo);
-    o.gamma = o.tent_mass > 0.0 && weight > 0.0 && o.gap > 0.0 ? gap / weight : 0.0;
+    const double gap = o.gap * inv_span;
+    const double weight = o.tent_mass + kTentOverlapFloor * o.len * inv_span + gap;
+    o.gamma = o.tent_mass > 0.0 && o.gap > 0.0 ? gap / weight : 0.0;
     o.beta = o.tent_mass > 0.0 ? ts.beta : 1.0;
   }
   return o;
