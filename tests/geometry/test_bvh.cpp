@@ -158,7 +158,7 @@ TEST(Bvh, WholeWindowScanAndTraversalReportLeafOrder) {
   }
 }
 
-TEST(Bvh, IndexedMeshAndCacheAcrossFociSwitches) {
+TEST(Bvh, IndexedMeshAcrossFociSwitches) {
   std::vector<Vec3> v;
   std::vector<std::array<uint32_t, 3>> idx;
   constexpr int kN = 40;  // a 40 x 40 grid mesh of a tilted quad
@@ -177,7 +177,7 @@ TEST(Bvh, IndexedMeshAndCacheAcrossFociSwitches) {
   std::vector<uint32_t> got, want;
   const Vec3 a(0.1, 0.2, 0.0), b(-0.3, 0.1, 0.0);
   for (int rep = 0; rep < 3; ++rep) {
-    for (const Vec3& f : {a, b}) {  // switching back and forth must not reuse stale ranges
+    for (const Vec3& f : {a, b}) {  // switching back and forth: each pair of foci its own set
       q.set_foci(f, f);
       q.query(2.0, 2.05, &got);
       brute_force_path_length_query(bvh.triangles(), f, f, 2.0, 2.05, q.margin(), &want);

@@ -10,6 +10,8 @@
 // coordinates.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -252,6 +254,19 @@ TEST(ConnectionStrips, OneTrianglesSamplesCarryNearlyTheSameWeight) {
     std::printf("inv_pdf spread: strips %.2e, without %.2e\n", spread[0], spread[1]);
     EXPECT_LT(spread[0], 0.01);
     EXPECT_GT(spread[1], 4.0 * spread[0]);
+  }
+}
+
+// The strips' vertex order is a stable sort of the three values: every pattern of ties and
+// orders of three values drawn from {0, 1, 2}, against std::stable_sort of the indices.
+TEST(ConnectionStrips, VertexOrderIsTheStableSort) {
+  for (int code = 0; code < 27; ++code) {
+    const std::array<double, 3> d = {double(code % 3), double(code / 3 % 3), double(code / 9)};
+    std::array<int, 3> want = {0, 1, 2};
+    std::stable_sort(want.begin(), want.end(), [&](int a, int b) { return d[a] < d[b]; });
+    const std::uint8_t got = EllipsoidalConnection::vertex_order(d);
+    EXPECT_EQ(got, std::uint8_t(want[0] | (want[1] << 2) | (want[2] << 4)))
+        << d[0] << " " << d[1] << " " << d[2];
   }
 }
 

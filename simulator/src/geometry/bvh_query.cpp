@@ -6,12 +6,7 @@
 
 namespace ellipsis {
 
-PathLengthQuery::PathLengthQuery(const PathLengthBvh& bvh)
-    : m_bvh(&bvh),
-      m_node_range(bvh.nodes().size()),
-      m_node_epoch(bvh.nodes().size(), 0),
-      m_slot_range(bvh.size()),
-      m_slot_epoch(bvh.size(), 0) {
+PathLengthQuery::PathLengthQuery(const PathLengthBvh& bvh) : m_bvh(&bvh) {
   const Box3 b = bvh.bounds();
   if (!b.empty()) m_scene_extent = (b.hi - b.lo).norm() + b.lo.norm() + b.hi.norm();
   m_stack.reserve(128);
@@ -20,31 +15,15 @@ PathLengthQuery::PathLengthQuery(const PathLengthBvh& bvh)
 void PathLengthQuery::set_foci(const Vec3& f1, const Vec3& f2) {
   m_foci = Foci(f1, f2);
   m_margin = 1e-12 * (m_scene_extent + f1.norm() + f2.norm());
-  if (++m_epoch == 0) {  // wrapped: forget every stamp
-    std::fill(m_node_epoch.begin(), m_node_epoch.end(), 0u);
-    std::fill(m_slot_epoch.begin(), m_slot_epoch.end(), 0u);
-    m_epoch = 1;
-  }
+  m_has_foci = true;
 }
 
-PathLengthRange PathLengthQuery::node_bounds(uint32_t node) {
-  if (m_node_epoch[node] != m_epoch) {
-    m_node_range[node] = path_length_bounds_fast(m_foci.f1, m_foci.f2, m_bvh->nodes()[node].box);
-    m_node_epoch[node] = m_epoch;
-  }
-  return m_node_range[node];
-}
-
-PathLengthRange PathLengthQuery::slot_range(uint32_t slot) {
-  if (m_slot_epoch[slot] != m_epoch) {
-    m_slot_range[slot] = exact_slot_range(slot);
-    m_slot_epoch[slot] = m_epoch;
-  }
-  return m_slot_range[slot];
+PathLengthRange PathLengthQuery::node_bounds(uint32_t node) const {
+  return path_length_bounds_fast(m_foci.f1, m_foci.f2, m_bvh->nodes()[node].box);
 }
 
 bool PathLengthQuery::may_meet(uint32_t slot, double lo, double hi) const {
-  if (m_foci.h == 0.0 || m_slot_epoch[slot] == m_epoch) return true;
+  if (m_foci.h == 0.0) return true;
   const Triangle& t = m_bvh->slot_triangle(slot);
   const Vec3 &f1 = m_foci.f1, &f2 = m_foci.f2;
   const double v0 = path_length(f1, f2, t.p0), v1 = path_length(f1, f2, t.p1),

@@ -196,18 +196,18 @@ void EllipsoidalConnection::set_triangle_importance(std::size_t i, double import
   ts.importance = importance;
   ts.inv_visible_share = visible_share > 0.0 ? 1.0 / visible_share : 1.0;
   ts.fine_model = fine_model;
-  // With the roulette the tau model waits for build(): only the kept triangles need it.
-  if (!(m_roulette_share > 0.0 && !m_clustered)) model_triangle(i);
+  // The tau model waits for build_bins, which models each triangle right before its pick
+  // weights: only the ones the roulette keeps need it, and its numbers are still in cache there.
 }
 
-void EllipsoidalConnection::model_triangle(std::size_t i) {
+void EllipsoidalConnection::model_triangle(std::size_t i, EdgeDeficits* deficits) {
   TriangleState& ts = m_tri[i];
   ts.use_tent = false;
   ts.rate_model = false;
   ts.beta = 1.0;
   ts.strip = 0;
   if (!(ts.fine_model && ts.importance > 0.0 && ts.k_first <= ts.k_last)) return;
-  model_tau(i);
+  model_tau(i, deficits);
   ts.rate_model = !ts.use_tent || ts.beta > kRateBeta;
 }
 
@@ -218,7 +218,7 @@ void EllipsoidalConnection::set_roulette(double share, double u) {
 
 // set_roulette's draw: the running sum of the keep probabilities q in query order, offset by u,
 // keeps a triangle where it passes an integer (systematic sampling: probability exactly q for
-// q < 1; only its fraction is carried). Then every triangle left is modelled. (Sparing the
+// q < 1; only its fraction is carried). The triangles left are modelled in build_bins. (Sparing the
 // triangles that hold a large share of some bin, so that a bin few triangles make is not left
 // empty in most passes, measured worse: docs/rendering.md, "Roulette".)
 void EllipsoidalConnection::apply_roulette() {
@@ -244,7 +244,6 @@ void EllipsoidalConnection::apply_roulette() {
         ts.importance = 0.0;
       }
     }
-    model_triangle(i);
   }
 }
 
@@ -283,7 +282,7 @@ EllipsoidalConnection::VertexDistances EllipsoidalConnection::vertex_distances(
   return vd;
 }
 
-void EllipsoidalConnection::model_tau(std::size_t i) {
+void EllipsoidalConnection::model_tau(std::size_t i, EdgeDeficits* deficits) {
   TriangleState& ts = m_tri[i];
   const std::uint32_t slot = m_slots[i];
   const VertexDistances vd = vertex_distances(i);
@@ -308,21 +307,22 @@ void EllipsoidalConnection::model_tau(std::size_t i) {
   // tent's width, the tent's middle vertex is lowered by kTentPeakShift x their sum, and the pick
   // weights' bubble (BulgeCdf) takes each between the vertices in increasing path length.
   const auto& l2 = m_mesh.slot_edge_length2[slot];
-  double worst = 0.0, sum = 0.0;
-  std::array<double, 3> deficit;  // edge e joins vertices e and e + 1
-  for (int e = 0; e < 3; ++e) {
+  // Edge e joins vertices e and e + 1.
+  const auto edge_deficit = [&](int e) {
     const int a = e, b = (e + 1) % 3;
     const double d1 = distance_deficit(l2[e], r1[a], r1[b]);
-    deficit[std::size_t(e)] = d1 + (m_same_foci ? d1 : distance_deficit(l2[e], r2[a], r2[b]));
-    worst = std::max(worst, deficit[std::size_t(e)]);
-    sum += deficit[std::size_t(e)];
-  }
-  // The edge between two vertices is the one that does not touch the third: opposite[v].
-  const std::array<double, 3> opposite = {deficit[1], deficit[2], deficit[0]};
+    return d1 + (m_same_foci ? d1 : distance_deficit(l2[e], r2[a], r2[b]));
+  };
+  const double e0 = edge_deficit(0), e1 = edge_deficit(1), e2 = edge_deficit(2);
+  const double worst = std::max({0.0, e0, e1, e2}), sum = e0 + e1 + e2;
+  // The edge between two vertices is the one that does not touch the third, v: selected in
+  // registers (an array indexed by v made its load wait on the stores before it, a failed
+  // store-to-load forwarding that was an eighth of this function's time).
+  const auto opposite = [&](int v) { return v == 0 ? e1 : (v == 1 ? e2 : e0); };
   const std::uint8_t order = vertex_order(d);
-  ts.bulge01 = opposite[std::size_t((order >> 4) & 3)];
-  ts.bulge12 = opposite[std::size_t(order & 3)];
-  ts.bulge02 = opposite[std::size_t((order >> 2) & 3)];
+  deficits->d01 = opposite((order >> 4) & 3);
+  deficits->d12 = opposite(order & 3);
+  deficits->d02 = opposite((order >> 2) & 3);
   ts.strip_g1 = g1;
   ts.tent = Tent(g0, std::max(g0, g1 - kTentPeakShift * sum), g2);
   ts.beta = std::clamp(kBetaGain * worst / width, kBetaMin, 1.0);
@@ -367,11 +367,13 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
   for (std::uint32_t i = first; i < end; ++i) {
     const TriangleState& ts = m_tri[i];
     if (!(ts.importance > 0.0)) continue;
+    EdgeDeficits deficits;
+    model_triangle(i, &deficits);
     const PathLengthRange& r = m_ranges[i];
     const double inv_span = 1.0 / std::max(r.max - r.min, 1e-300);
     const int ka = std::max(ts.k_first, k0), kb = std::min(ts.k_last, k1);
     if (ts.use_tent) {
-      tent_bins(i, ka, kb, k0, inv_span, bin_weight, bin_weight_all);
+      tent_bins(i, ka, kb, k0, inv_span, deficits, bin_weight, bin_weight_all);
       continue;
     }
     // Where the tent does not fit but the triangle is modelled (its tau from measured rates),
@@ -405,7 +407,7 @@ void EllipsoidalConnection::build_bins(std::uint32_t first, std::uint32_t end, i
       }
       const double w = len > 0.0 ? ts.importance * share : 0.0;
       bin_weight[k - k0] += w;
-      m_cands[m_fill[std::size_t(k - k0)]++] = {i, -1, w, bin_weight[k - k0]};
+      m_cands[m_fill[std::size_t(k - k0)]++] = {i, -1, bin_weight[k - k0]};
       bin_weight_all[k - k0] += w * ts.inv_visible_share;
     }
   }
@@ -454,7 +456,7 @@ template <bool kFloored>
       const double w = len[m] > 0.0 ? ts.importance * share : 0.0;
       const std::size_t b = std::size_t(first + m - k0);
       bin_weight[b] += w;
-      m_cands[m_fill[b]++] = {std::uint32_t(i), -1, w, bin_weight[b]};
+      m_cands[m_fill[b]++] = {std::uint32_t(i), -1, bin_weight[b]};
       bin_weight_all[b] += w * ts.inv_visible_share;
     }
   }
@@ -472,11 +474,14 @@ template <bool kFloored>
 // into each clone): the 32 x 32 bunny's 1-sample pass 2,830 -> 2,670 M instructions, the same
 // bits.
 ELLIPSIS_VECTOR_CLONES void EllipsoidalConnection::tent_bins(std::size_t i, int ka, int kb, int k0,
-                                                             double inv_span, double* bin_weight,
+                                                             double inv_span,
+                                                             const EdgeDeficits& deficits,
+                                                             double* bin_weight,
                                                              double* bin_weight_all) {
   if (ka > kb) return;
   const TriangleState& ts = m_tri[i];
-  const BulgeCdf bulge(ts.tent.g0, ts.strip_g1, ts.tent.g2, ts.bulge01, ts.bulge12, ts.bulge02);
+  const BulgeCdf bulge(ts.tent.g0, ts.strip_g1, ts.tent.g2, deficits.d01, deficits.d12,
+                       deficits.d02);
   if (bulge.trusted)
     tent_weights<false>(i, ka, kb, k0, inv_span, bulge, bin_weight, bin_weight_all);
   else
@@ -608,13 +613,12 @@ bool EllipsoidalConnection::sample_triangle(std::uint32_t c0, std::uint32_t c1, 
   const double t = pick_target(c1, u, &total);
   const std::uint32_t j = pick(c0, c1, t);
   const Candidate& c = m_cands[j];
-  if (!(c.p > 0.0))
-    return false;  // a list whose weights are all 0 (a cluster's bin it only touches)
+  const double c_lo = j > c0 ? m_cands[j - 1].cdf : 0.0, w = c.cdf - c_lo;
+  if (!(w > 0.0)) return false;  // a list whose weights are all 0 (a cluster's bin it only touches)
   const TriangleState& ts = m_tri[c.index];
-  const double c_lo = j > c0 ? m_cands[j - 1].cdf : 0.0;
-  const double v = std::clamp((t - c_lo) / c.p, 0.0, 1.0);
+  const double v = std::clamp((t - c_lo) / w, 0.0, 1.0);
   if (is_strip(c.index))
-    return sample_strip(c.index, k, v, u_arc, ts.inv_keep / (p_outer * (c.p / total)), out);
+    return sample_strip(c.index, k, v, u_arc, ts.inv_keep / (p_outer * (w / total)), out);
   Overlap o = overlap(c.index, k);
   apply_rate_model(j, &o);
   const double beta = o.beta;
@@ -631,8 +635,8 @@ bool EllipsoidalConnection::sample_triangle(std::uint32_t c0, std::uint32_t c1, 
   } else if (vg < beta) {
     tau = o.lo + (vg / beta) * o.len;
   } else {
-    const double w = (vg - beta) / (1.0 - beta);
-    tau = std::clamp(ts.tent.inverse(o.tent_lo + w * o.tent_mass), o.lo, o.lo + o.len);
+    const double vt = (vg - beta) / (1.0 - beta);
+    tau = std::clamp(ts.tent.inverse(o.tent_lo + vt * o.tent_mass), o.lo, o.lo + o.len);
   }
   const double ptau = pdf_tau(ts, o, tau);
   if (!(ptau > 0.0)) return false;
@@ -643,7 +647,7 @@ bool EllipsoidalConnection::sample_triangle(std::uint32_t c0, std::uint32_t c1, 
   out->x = smp.x;
   out->triangle = triangle(c.index);
   out->tau = tau;
-  out->inv_pdf = smp.weight() * ts.inv_keep / (p_outer * (c.p / total) * ptau);
+  out->inv_pdf = smp.weight() * ts.inv_keep / (p_outer * (w / total) * ptau);
   return true;
 }
 
@@ -652,9 +656,10 @@ double EllipsoidalConnection::pdf(int k, std::uint32_t id, const Vec3& x) {
   if (k < m_k0 || k > m_k1) return 0.0;
   for (std::uint32_t j = bin_begin(k); j < bin_end(k); ++j) {
     const Candidate& c = m_cands[j];
-    if (triangle(c.index) != id || !(c.p > 0.0)) continue;
+    const double w = weight_of(bin_begin(k), j);
+    if (triangle(c.index) != id || !(w > 0.0)) continue;
     if (is_strip(c.index))  // its density by area given the triangle, times the pick's
-      return strip_pdf(c.index, k, x) * (c.p / m_cands[bin_end(k) - 1].cdf);
+      return strip_pdf(c.index, k, x) * (w / m_cands[bin_end(k) - 1].cdf);
     const double tau = m_foci.path_length(x);
     Overlap o = overlap(c.index, k);
     apply_rate_model(j, &o);
@@ -669,7 +674,7 @@ double EllipsoidalConnection::pdf(int k, std::uint32_t id, const Vec3& x) {
       inside |= ArcSet::wrap(phi - sec.arcs.arcs[a].start) <= sec.arcs.arcs[a].length;
     const double m = sec.measure(phi);
     if (!inside || !(m > 0.0)) return 0.0;
-    const double p = c.p / m_cands[bin_end(k) - 1].cdf;  // its probability in the bin
+    const double p = w / m_cands[bin_end(k) - 1].cdf;  // its probability in the bin
     return p * pdf_tau(m_tri[c.index], o, tau) / (sec.total_angle() * m * m_tri[c.index].inv_keep);
   }
   return 0.0;

@@ -260,7 +260,7 @@ void EllipsoidalConnection::build_cluster_choices() {
           small_patch_falloff(m_cluster_tau[i][0], 0.5 * (lo + hi));
       const double w = len > 0.0 ? m_cluster_importance[i] * share : 0.0;
       m_bin_weight[std::size_t(k - m_k0)] += w;
-      m_cands[m_fill[std::size_t(k - m_k0)]++] = {std::uint32_t(i), -1, w,
+      m_cands[m_fill[std::size_t(k - m_k0)]++] = {std::uint32_t(i), -1,
                                                   m_bin_weight[std::size_t(k - m_k0)]};
       m_bin_weight_all[std::size_t(k - m_k0)] += w * m_cluster_inv_share[i];
     }
@@ -308,7 +308,7 @@ bool EllipsoidalConnection::sample_clustered(int k, double u, double u_arc, Conn
   const double t = pick_target(c1, u, &total);
   const std::uint32_t j = pick(c0, c1, t);
   // Copies: opening the cluster appends to m_cands.
-  const double w = m_cands[j].p, c_lo = j > c0 ? m_cands[j - 1].cdf : 0.0;
+  const double c_lo = j > c0 ? m_cands[j - 1].cdf : 0.0, w = m_cands[j].cdf - c_lo;
   const std::size_t c = m_cands[j].index;
   if (!(w > 0.0)) return false;
   if (m_cluster_state[c].bins < 0) open_cluster(c);

@@ -27,12 +27,15 @@ constexpr double kStripMaxTurn = 0.9;
 
 }  // namespace
 
+// Each vertex's rank is the number of vertices before it in a stable sort (smaller, or equal
+// with a lower index), and vertex v goes to bits 2 x rank: comparisons without branches (the
+// swaps of a sorting network branched on the data and mispredicted). The same order as the
+// stable sort, ties included (tested against it).
 std::uint8_t EllipsoidalConnection::vertex_order(const std::array<double, 3>& d) {
-  int o[3] = {0, 1, 2};
-  if (d[o[0]] > d[o[1]]) std::swap(o[0], o[1]);
-  if (d[o[1]] > d[o[2]]) std::swap(o[1], o[2]);
-  if (d[o[0]] > d[o[1]]) std::swap(o[0], o[1]);
-  return std::uint8_t(o[0] | (o[1] << 2) | (o[2] << 4));
+  // Vertex 0 adds zero bits wherever it ranks.
+  const int r1 = int(d[0] <= d[1]) + int(d[2] < d[1]);
+  const int r2 = int(d[0] <= d[2]) + int(d[1] <= d[2]);
+  return std::uint8_t((1 << (2 * r1)) | (2 << (2 * r2)));
 }
 
 // Whether triangle i is sampled in strips, and if so its vertex order and the interpolant's

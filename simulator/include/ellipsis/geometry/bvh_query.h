@@ -1,11 +1,12 @@
 // "Every triangle whose path-length range for (f1, f2) meets [tau0, tau1]".
 //
-// A PathLengthQuery is bound to one BVH and one foci pair at a time; per foci pair it caches the
-// bounds of every node and the exact range of every triangle it has touched (epoch stamps, so
-// switching foci costs O(1)), which is what makes the many time-bin queries of one scan point
-// cheap. After the first use it allocates nothing as long as the output vector keeps its
-// capacity. Not thread-safe: use one query object per thread (the BVH itself is shared,
-// read-only).
+// A PathLengthQuery is bound to one BVH and one foci pair at a time. It keeps no per-foci cache:
+// a scan point queries its whole window once, so every node and triangle is tested once, and
+// caching their ranges only wrote ~20 bytes per triangle per scan point into memory that the
+// setup's own data then pushed out of cache (the bunny at 32 x 32, 4 samples, one thread:
+// 14.1 -> 12.6 M misses of a 1 MB cache over the whole run, cachegrind). After the first use it
+// allocates nothing as long as the output vector keeps its capacity. Not thread-safe: use one
+// query object per thread (the BVH itself is shared, read-only).
 //
 // Node test: the cheap box bounds [dist(f1,B) + dist(f2,B), far(f1,B) + far(f2,B)] (exact for
 // the confocal sphere, conservative otherwise); leaf test: the exact triangle range. Both are
@@ -53,14 +54,13 @@ class PathLengthQuery {
                    std::vector<PathLengthRange>* ranges, AcceptSlot&& accept_slot);
   // Exact range of triangle `id` (original id) for the current foci.
   PathLengthRange triangle_range(uint32_t id) const;
-  // The same for the triangle in leaf slot `slot` (not cached; the same bits as slot_range).
+  // The same for the triangle in leaf slot `slot` (the query's own test, bit for bit).
   PathLengthRange exact_slot_range(uint32_t slot) const;
 
  private:
-  PathLengthRange node_bounds(uint32_t node);
-  PathLengthRange slot_range(uint32_t slot);
+  PathLengthRange node_bounds(uint32_t node) const;
   // False only where the exact range of the triangle in `slot` cannot meet [lo, hi]: on a
-  // spheroid whose range is not cached yet, its exact maximum (the vertices' largest L) below
+  // spheroid, its exact maximum (the vertices' largest L) below
   // lo, or a lower bound of its minimum (the vertices' smallest L less twice the triangle's
   // diameter: L is 2-Lipschitz, and every point of a triangle lies within its diameter of each
   // vertex) above hi. About a third of the exact range's cost, which a narrow window (the
@@ -72,11 +72,7 @@ class PathLengthQuery {
   Foci m_foci;
   double m_margin = 0.0;
   double m_scene_extent = 0.0;
-  uint32_t m_epoch = 0;
-  std::vector<PathLengthRange> m_node_range;
-  std::vector<uint32_t> m_node_epoch;
-  std::vector<PathLengthRange> m_slot_range;
-  std::vector<uint32_t> m_slot_epoch;
+  bool m_has_foci = false;
   std::vector<uint32_t> m_stack;
   std::vector<PathLengthRange> m_ranges_out;  // scratch for the sorted query
 };
@@ -87,7 +83,7 @@ void PathLengthQuery::query_slots(double tau0, double tau1, std::vector<uint32_t
   slots->clear();
   ranges->clear();
   const auto& nodes = m_bvh->nodes();
-  if (nodes.empty() || m_epoch == 0) return;
+  if (nodes.empty() || !m_has_foci) return;
   const double lo = tau0 - m_margin, hi = tau1 + m_margin;
   // `narrow`: the window is narrower than the root's bounds, so a triangle's vertices may
   // already show that it misses the window (may_meet).
@@ -95,7 +91,7 @@ void PathLengthQuery::query_slots(double tau0, double tau1, std::vector<uint32_t
     for (uint32_t s = begin; s < end; ++s) {
       if (!accept_slot(s)) continue;
       if (narrow && !may_meet(s, lo, hi)) continue;
-      const PathLengthRange r = slot_range(s);
+      const PathLengthRange r = exact_slot_range(s);
       if (!r.meets(lo, hi)) continue;
       slots->push_back(s);
       ranges->push_back(r);

@@ -214,6 +214,10 @@ class EllipsoidalConnection {
   // the triangle's keep probability under the roulette (what a sample's inv_pdf inverts).
   double pdf(int k, std::uint32_t id, const Vec3& x);
 
+  // A triangle's three vertex values (path lengths) in a stable increasing order: the index of
+  // the lowest in bits 0-1, the middle one's in bits 2-3, the highest one's in bits 4-5.
+  static std::uint8_t vertex_order(const std::array<double, 3>& d);
+
  private:
   struct Tent {  // see ellipsoidal_connection.cpp
     double g0 = 0, g1 = 0, g2 = 0, r0 = 0, r1 = 0;
@@ -230,12 +234,14 @@ class EllipsoidalConnection {
     // Left unset by default: build() writes every candidate it makes room for, and zeroing the
     // ~10^4 a scan point makes first (256 KB) cost ~1 % of a 1-sample bunny render.
     Candidate() {}
-    Candidate(std::uint32_t i, std::int32_t r, double weight, double c)
-        : index(i), rates(r), p(weight), cdf(c) {}
+    Candidate(std::uint32_t i, std::int32_t r, double c) : index(i), rates(r), cdf(c) {}
     std::uint32_t index;  // into m_slots
     std::int32_t rates;   // its measured-rate nodes in m_rates, once picked (-1: none yet)
-    double p;             // pick weight (its probability: p over the bin's total)
-    double cdf;           // running sum of the bin's weights up to and including it
+    // The running sum of the bin's pick weights up to and including it. Its own weight is the
+    // step from the previous one's (weight_of): the width of the interval a pick lands in, so
+    // the probability is the pick's own, and 16 bytes a candidate instead of 24 (a scan point
+    // writes ~10^4 of them, and its working set is about the size of a core's L2 cache).
+    double cdf;
   };
   // The part of bin k inside candidate i's path-length range, and its tent mass there.
   struct Overlap {
@@ -305,9 +311,12 @@ class EllipsoidalConnection {
     std::int8_t strip = 0;
     std::uint8_t strip_order = 0;
     double strip_g1 = 0;
-    // A tent triangle's edge deficits between its vertices in increasing path length (q0 q1,
-    // q1 q2, q0 q2): the quadratic's bubble under the interpolant (bulge_cdf).
-    double bulge01 = 0, bulge12 = 0, bulge02 = 0;
+  };
+  // A tent triangle's edge deficits between its vertices in increasing path length (q0 q1,
+  // q1 q2, q0 q2): the quadratic's bubble under the interpolant (bulge_cdf.h). Only its pick
+  // weights need them, built right after its model (build_bins), so they are not kept.
+  struct EdgeDeficits {
+    double d01 = 0, d12 = 0, d02 = 0;
   };
   // The strip sampler (ellipsoidal_connection_strips.cpp): a strip triangle in bin k, its
   // vertices in increasing path length, the area density over the levels of the linear
@@ -322,8 +331,6 @@ class EllipsoidalConnection {
     Vec3 kink, lower, upper;
   };
   bool is_strip(std::size_t i);
-  // The three vertex values' order, packed two bits per rank (lowest first).
-  static std::uint8_t vertex_order(const std::array<double, 3>& d);
   bool strip_fits(std::size_t i, const std::array<double, 3>& r1, const std::array<double, 3>& r2,
                   const std::array<double, 3>& d);
   void strip_of(std::size_t i, int k, Strip* st) const;
@@ -340,12 +347,12 @@ class EllipsoidalConnection {
     std::array<double, 3> r1, r2, d;  // to f1, to f2, and their sums (the path lengths)
   };
   VertexDistances vertex_distances(std::size_t i) const;
-  void model_tau(std::size_t i);
+  void model_tau(std::size_t i, EdgeDeficits* deficits);
   bool small_against_foci(std::size_t i, const std::array<double, 3>& r1,
                           const std::array<double, 3>& r2) const;
   void set_triangle_importance(std::size_t i, double importance, bool fine_model,
                                double visible_share);
-  void model_triangle(std::size_t i);
+  void model_triangle(std::size_t i, EdgeDeficits* deficits);
   void apply_roulette();
   // Inline: the query tests every triangle it reaches (~4,000 per bunny pair), and the call cost
   // as much as the test.
@@ -364,6 +371,10 @@ class EllipsoidalConnection {
   bool cluster_culled(const ConnectionMesh::Cluster& cl) const;
   std::uint32_t pick(std::uint32_t c0, std::uint32_t c1, double t) const;
   double pick_target(std::uint32_t c1, double u, double* total) const;
+  // Candidate j's pick weight in its list [c0, ...): its step of the running sum.
+  double weight_of(std::uint32_t c0, std::uint32_t j) const {
+    return j > c0 ? m_cands[j].cdf - m_cands[j - 1].cdf : m_cands[j].cdf;
+  }
   struct ClusterState {
     std::int32_t bins = -1;  // once open: its per-bin offsets in m_open_bins (k_first..k_last+1)
     int k_first = 0, k_last = -1;
@@ -378,8 +389,8 @@ class EllipsoidalConnection {
   template <bool kFloored>
   void tent_weights(std::size_t i, int ka, int kb, int k0, double inv_span, const BulgeCdf& bulge,
                     double* bin_weight, double* bin_weight_all);
-  void tent_bins(std::size_t i, int ka, int kb, int k0, double inv_span, double* bin_weight,
-                 double* bin_weight_all);
+  void tent_bins(std::size_t i, int ka, int kb, int k0, double inv_span,
+                 const EdgeDeficits& deficits, double* bin_weight, double* bin_weight_all);
   static void add_span(int k_first, int k_last, int k0, int k1, std::uint32_t* offsets);
   static void close_spans(std::uint32_t* offsets, int nb, std::uint32_t base);
   bool sample_triangle(std::uint32_t c0, std::uint32_t c1, int k, double u, double u_arc,
