@@ -172,32 +172,15 @@ std::size_t EllipsoidalConnection::query(const Vec3& f1, const Vec3& f2, double 
   } else {
     m_query.query_slots(tau0, tau1, &m_slots, &m_ranges, [](std::uint32_t) { return true; });
   }
-  m_tri.assign(m_slots.size(), TriangleState{});
+  // One pass over the states (constructed and given their bins together).
+  m_tri.clear();
   const double inv_dt = 1.0 / dt;
   for (std::size_t i = 0; i < m_slots.size(); ++i) {
-    TriangleState& ts = m_tri[i];
+    TriangleState& ts = m_tri.emplace_back();
     ts.k_first = std::max(k0, int(std::floor((m_ranges[i].min - t0) * inv_dt)));
     ts.k_last = std::min(k1, int(std::floor((m_ranges[i].max - t0) * inv_dt)));
   }
   return m_slots.size();
-}
-
-void EllipsoidalConnection::set_importance(std::size_t i, double importance, bool fine_model,
-                                           double visible_share) {
-  if (m_clustered)
-    set_cluster_importance(i, importance, visible_share);
-  else
-    set_triangle_importance(i, importance, fine_model, visible_share);
-}
-
-void EllipsoidalConnection::set_triangle_importance(std::size_t i, double importance,
-                                                    bool fine_model, double visible_share) {
-  TriangleState& ts = m_tri[i];
-  ts.importance = importance;
-  ts.inv_visible_share = visible_share > 0.0 ? 1.0 / visible_share : 1.0;
-  ts.fine_model = fine_model;
-  // The tau model waits for build_bins, which models each triangle right before its pick
-  // weights: only the ones the roulette keeps need it, and its numbers are still in cache there.
 }
 
 void EllipsoidalConnection::model_triangle(std::size_t i, EdgeDeficits* deficits) {
@@ -266,20 +249,6 @@ bool EllipsoidalConnection::small_against_foci(std::size_t i, const std::array<d
   const double near = m_same_foci ? (range.min < range.max ? 0.5 * range.min : distance_to(f1, tri))
                                   : std::min(distance_to(f1, tri), distance_to(f2, tri));
   return diam < kTentSmall * near;
-}
-
-// Triangle i's vertices' distances to f1 and f2 and their path lengths.
-EllipsoidalConnection::VertexDistances EllipsoidalConnection::vertex_distances(
-    std::size_t i) const {
-  const Triangle& tri = m_mesh.bvh.slot_triangle(m_slots[i]);
-  const Vec3 &f1 = m_foci.f1, &f2 = m_foci.f2;
-  VertexDistances vd;
-  vd.r1 = {(tri.p0 - f1).norm(), (tri.p1 - f1).norm(), (tri.p2 - f1).norm()};
-  vd.r2 = m_same_foci ? vd.r1
-                      : std::array<double, 3>{(tri.p0 - f2).norm(), (tri.p1 - f2).norm(),
-                                              (tri.p2 - f2).norm()};
-  vd.d = {vd.r1[0] + vd.r2[0], vd.r1[1] + vd.r2[1], vd.r1[2] + vd.r2[2]};
-  return vd;
 }
 
 void EllipsoidalConnection::model_tau(std::size_t i, EdgeDeficits* deficits) {

@@ -449,6 +449,41 @@ class EllipsoidalConnection {
   r0 = g1 > g0 ? 1.0 / (w * (g1 - g0)) : 0.0;
   r1 = g2 > g1 ? 1.0 / (w * (g2 - g1)) : 0.0;
 }
+// Triangle i's vertices' distances to f1 and f2 and their path lengths. Inline: returned
+// through memory, its 72 bytes were stored and reloaded once per modelled triangle.
+inline EllipsoidalConnection::VertexDistances EllipsoidalConnection::vertex_distances(
+    std::size_t i) const {
+  const Triangle& tri = m_mesh.bvh.slot_triangle(m_slots[i]);
+  const Vec3 &f1 = m_foci.f1, &f2 = m_foci.f2;
+  VertexDistances vd;
+  vd.r1 = {(tri.p0 - f1).norm(), (tri.p1 - f1).norm(), (tri.p2 - f1).norm()};
+  vd.r2 = m_same_foci ? vd.r1
+                      : std::array<double, 3>{(tri.p0 - f2).norm(), (tri.p1 - f2).norm(),
+                                              (tri.p2 - f2).norm()};
+  vd.d = {vd.r1[0] + vd.r2[0], vd.r1[1] + vd.r2[1], vd.r1[2] + vd.r2[2]};
+  return vd;
+}
+
+// Called once per candidate triangle and scan point: inline (a call each was ~7 % of the
+// importance loop).
+inline void EllipsoidalConnection::set_importance(std::size_t i, double importance, bool fine_model,
+                                                  double visible_share) {
+  if (m_clustered)
+    set_cluster_importance(i, importance, visible_share);
+  else
+    set_triangle_importance(i, importance, fine_model, visible_share);
+}
+
+inline void EllipsoidalConnection::set_triangle_importance(std::size_t i, double importance,
+                                                           bool fine_model, double visible_share) {
+  TriangleState& ts = m_tri[i];
+  ts.importance = importance;
+  ts.inv_visible_share = visible_share > 0.0 ? 1.0 / visible_share : 1.0;
+  ts.fine_model = fine_model;
+  // The tau model waits for build_bins, which models each triangle right before its pick
+  // weights: only the ones the roulette keeps need it, and its numbers are still in cache there.
+}
+
 // 0 below g0, 1 above g2, the rising and the falling quadratic between: both pieces computed
 // and chosen by selects, so tent_bins' loop over a triangle's bins has no branch that depends on
 // the data (the same values as the branches' form).
