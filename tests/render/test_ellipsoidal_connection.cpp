@@ -522,5 +522,38 @@ TEST(ConnectionTent, ANearLevelLowestEdgeKeepsTheWeightsBelowG0Bounded) {
   EXPECT_LT(ws.largest, 5.0);
 }
 
+// A triangle 3 cm across, nearly facing a confocal focus 0.68 m away, whose top edge is nearly
+// level in path length (its ends 20 um apart) and bulges 0.33 mm below them in the middle: the
+// case of the 32x32 bench scene's worst bins at 4 samples. The section rate over the top bin
+// peaks where the section leaves that edge, at its minimum, and with the measured-rate model's
+// nodes evenly spaced the samples near there carried up to 1.50x the bin's mean weight (spread
+// 0.080); with a node on each kink (rate_nodes) the largest is 1.04x (spread 0.100: the
+// samples' low weights, where the model's uniform share oversamples, are not fireflies). The
+// weights' mean is the exact area in the bin.
+TEST(ConnectionRates, ANearLevelTopEdgeKeepsTheWeightsNearTheArea) {
+  const double z = 0.68;
+  const std::vector<Vec3> v{Vec3(0, 0.025, z - 0.0035), Vec3(-0.015, 0, z),
+                            Vec3(0.015, 0, z + 1e-5)};
+  const PathLengthBvh bvh = PathLengthBvh::from_mesh(v, {{0, 1, 2}});
+  ConnectionMesh mesh(bvh);
+  mesh.strips = false;  // such a triangle's gradient turns too much for the strips
+  EllipsoidalConnection conn(mesh);
+  const Vec3 f(0, 0, 0);
+  const PathLengthRange r = path_length_range(f, f, bvh.triangle(0));
+  const double dt = 0.005, tau0 = r.max - 0.003;  // bin 1 holds the range's top 3 mm
+  ASSERT_EQ(conn.query(f, f, tau0 - dt, dt, 0, 1), 1u);
+  conn.set_importance(0, 1.0, true);
+  conn.build();
+  const SectionSetup st = prepare_section(Foci(f, f), bvh.triangle(0));
+  const double area = area_below(st, r.max + 1e-9) - area_below(st, tau0);
+  constexpr int kN = 200000;
+  const WeightStats ws = bin_weights(conn, 1, area, 13, kN);
+  std::printf("near-level top edge: area estimate %.5f, relative spread %.3f, largest %.2f\n",
+              ws.mean, ws.spread, ws.largest);
+  EXPECT_EQ(ws.failed, 0);
+  EXPECT_NEAR(ws.mean, 1.0, 5.0 * ws.spread / std::sqrt(double(kN)));
+  EXPECT_LT(ws.largest, 1.25);
+}
+
 }  // namespace
 }  // namespace ellipsis

@@ -152,6 +152,7 @@ void EllipsoidalConnection::begin_window(const Vec3& f1, const Vec3& f2, double 
   m_k1 = k1;
   m_setups.clear();
   m_rates.clear();
+  m_rate_taus.clear();
   m_slots.clear();
   m_ranges.clear();
   m_tri.clear();

@@ -12,13 +12,14 @@
 // the samples there carrying 2-5x their bin's value. A minimum on an edge close to a vertex ends
 // its rise at that vertex, the lowest (the chord then reaches the vertex and the section turns
 // into the wedge of its two edges): the first piece ends there when that is before the piece's
-// even end, and the other pieces split the rest evenly. (A bunny triangle 2 cm across, facing
-// its spot, its minimum 4 um of path length below that vertex in a range of 680 um: its rate
-// reached its plateau within 10 um, and the square root over an even eighth of the range made
-// the density a sixth of the true one there; one such sample was the worst bin of a 1-sample
-// render, 6.3x its value and 4.2 % of the render's squared error.) The model only shapes
-// probabilities: the estimate divides by the density it sampled from, so it stays unbiased.
+// even end, and the other pieces split the rest evenly but for the rate's kinks (rate_nodes). (A
+// bunny triangle 2 cm across, facing its spot, its minimum 4 um of path length below that vertex in
+// a range of 680 um: its rate reached its plateau within 10 um, and the square root over an even
+// eighth of the range made the density a sixth of the true one there; one such sample was the worst
+// bin of a 1-sample render, 6.3x its value and 4.2 % of the render's squared error.) The model only
+// shapes probabilities: the estimate divides by the density it sampled from, so it stays unbiased.
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "ellipsis/render/ellipsoidal_connection.h"
@@ -48,6 +49,49 @@ double sqrt_piece_mass(double r0, double r1, double h, double y) {
 
 }  // namespace
 
+// The node taus of candidate triangle i's rate model over [lo, hi] whose first piece is `first`
+// wide: the other pieces split the rest evenly, and the taus where the rate kinks take the even
+// nodes nearest to them. A flat triangle's section rate is smooth except where the section
+// passes a vertex (its arcs change edges) and where it leaves an edge whose path length has its
+// minimum inside it (the arc on that side shrinks to a point): there it drops. Where such a
+// tau fell inside a piece the linear interpolation cut the corner: on the bunny, a triangle
+// whose top edge rises 0.03 mm of path length against 7 mm for the other two had its rate at its
+// peak at that edge's minimum and a sixteenth of it at the middle vertex 0.01 mm later, and with
+// the even nodes 0.6 mm apart its samples below the peak carried up to 2.5x its others (the
+// 32x32 bench scene's worst bin at 4 samples; the same in each of the next four). The edges'
+// minima come first (the drops), then the vertex values (the kinks).
+void EllipsoidalConnection::rate_nodes(std::size_t i, double lo, double hi, double first,
+                                       double* taus) const {
+  const double rest = (hi - lo - first) / (kRatePieces - 1);
+  taus[0] = lo;
+  for (int n = 1; n < kRatePieces; ++n) taus[n] = lo + first + rest * double(n - 1);
+  taus[kRatePieces] = hi;
+  // A kink this share of a piece from a node already there moves none: the node is as good.
+  constexpr double kKinkMargin = 1e-3;
+  const Triangle& tri = m_mesh.bvh.slot_triangle(m_slots[i]);
+  const Vec3* p[3] = {&tri.p0, &tri.p1, &tri.p2};
+  std::array<double, 6> kinks;
+  for (int e = 0; e < 3; ++e)
+    kinks[std::size_t(e)] = segment_path_length_min(m_foci.f1, m_foci.f2, *p[e], *p[(e + 1) % 3]);
+  for (int v = 0; v < 3; ++v) kinks[std::size_t(3 + v)] = m_foci.path_length(*p[v]);
+  bool moved[kRateNodes] = {};
+  for (const double v : kinks) {
+    if (!(v > taus[1] + kKinkMargin * rest && v < hi - kKinkMargin * rest)) continue;
+    int best = -1;
+    for (int n = 1; n <= kRatePieces && best != -2; ++n)
+      if (std::abs(taus[n] - v) <= kKinkMargin * rest) best = -2;  // a node is there already
+    for (int n = 2; n < kRatePieces && best != -2; ++n)
+      if (!moved[n] && (best < 0 || std::abs(taus[n] - v) < std::abs(taus[best] - v))) best = n;
+    if (best < 0) continue;
+    taus[best] = v;
+    moved[best] = true;
+    std::sort(taus + 2, taus + kRatePieces);
+    // The moved nodes keep their marks through the sort: a moved node is one equal to a kink.
+    for (int n = 2; n < kRatePieces; ++n)
+      moved[n] = std::find(kinks.begin(), kinks.end(), taus[n]) != kinks.end();
+  }
+}
+
 // Candidate j's nodes (triangle i = its index, bin k): measured the first time it is picked, so
 // the cost grows with the samples, not with the candidates. The pick weights stay the tent's or the
 // exact areas (build_bins): the model shapes only the tau density inside the overlap.
@@ -64,17 +108,18 @@ void EllipsoidalConnection::apply_rate_model(std::uint32_t j, Overlap* o) {
   // the tent has nothing there and the area rises as a square root (one such sample of a
   // bunny triangle carried 44x its bin's value: the worst bin of a 64-sample render, 2.5x).
   if (!ts.rate_model && !(ts.use_tent && born_inside)) return;
-  // The first piece's width: an even share of the overlap, or up to the lowest vertex's tau.
-  const double even = len / kRatePieces;
-  const double first =
-      born_inside && ts.tent.g0 > lo && ts.tent.g0 < lo + even ? ts.tent.g0 - lo : even;
-  const double rest = Overlap::other_piece(len, first);
   if (c.rates < 0) {
+    // The first piece's width: an even share of the overlap, or up to the lowest vertex's tau.
+    const double even = len / kRatePieces;
+    const double first =
+        born_inside && ts.tent.g0 > lo && ts.tent.g0 < lo + even ? ts.tent.g0 - lo : even;
     c.rates = std::int32_t(m_rates.size());
+    m_rate_taus.resize(m_rate_taus.size() + kRateNodes);
+    double* taus = &m_rate_taus[std::size_t(c.rates)];
+    rate_nodes(c.index, lo, hi, first, taus);
     const SectionSetup& st = setup_of(c.index);
     for (int n = 0; n < kRateNodes; ++n) {
-      double t = n == 0 ? lo : lo + first + rest * double(n - 1);
-      if (n == kRatePieces) t = hi;
+      double t = taus[n];
       if (n == 0 && lo <= r.min) t = lo + std::min(kEndInset * len, 0.5 * first);
       if (n == kRatePieces && hi >= r.max) t = hi - kEndInset * len;
       EllipseSection sec;
@@ -88,11 +133,12 @@ void EllipsoidalConnection::apply_rate_model(std::uint32_t j, Overlap* o) {
   }
   o->rate = c.rates;
   o->sqrt_start = born_inside;
-  o->first_piece = first;
   const double* q = &m_rates[std::size_t(c.rates)];
+  const double* taus = &m_rate_taus[std::size_t(c.rates)];
+  const double first = taus[1] - taus[0];
   double mass =
       o->sqrt_start ? sqrt_piece_mass(q[0], q[1], first, 1.0) : 0.5 * first * (q[0] + q[1]);
-  for (int n = 1; n < kRatePieces; ++n) mass += 0.5 * rest * (q[n] + q[n + 1]);
+  for (int n = 1; n < kRatePieces; ++n) mass += 0.5 * (taus[n + 1] - taus[n]) * (q[n] + q[n + 1]);
   // The uniform share as a constant added to every node: the density stays one piecewise
   // function, so one number maps to tau monotonically and the stratification of the bin's
   // samples carries over to tau (a separate uniform branch, as the tent has, split the
@@ -109,16 +155,14 @@ void EllipsoidalConnection::apply_rate_model(std::uint32_t j, Overlap* o) {
 }
 
 // The piece of the model holding tau (0 .. kRatePieces - 1), and tau's share f of it.
-int EllipsoidalConnection::rate_piece(const Overlap& o, double tau, double* f) {
-  const double x = std::clamp(tau - o.lo, 0.0, o.len);
-  if (x < o.first_piece || !(o.len > o.first_piece)) {
-    *f = o.first_piece > 0.0 ? std::min(1.0, x / o.first_piece) : 0.0;
-    return 0;
-  }
-  const double y = (x - o.first_piece) / o.other_piece();
-  const int j = std::min(int(y), kRatePieces - 2);
-  *f = std::min(1.0, y - j);
-  return j + 1;
+int EllipsoidalConnection::rate_piece(const Overlap& o, double tau, double* f) const {
+  const double* taus = &m_rate_taus[std::size_t(o.rate)];
+  const double x = std::clamp(tau, taus[0], taus[kRatePieces]);
+  int j = 0;
+  while (j + 1 < kRatePieces && x >= taus[j + 1]) ++j;
+  const double h = taus[j + 1] - taus[j];
+  *f = h > 0.0 ? std::min(1.0, (x - taus[j]) / h) : 0.0;
+  return j;
 }
 
 double EllipsoidalConnection::rate_density(const Overlap& o, double tau) const {
@@ -132,10 +176,10 @@ double EllipsoidalConnection::rate_density(const Overlap& o, double tau) const {
 // The tau of the model's CDF at w in [0, 1].
 double EllipsoidalConnection::sample_rate_model(const Overlap& o, double w) const {
   const double* q = &m_rates[std::size_t(o.rate)];
-  const double rest = o.other_piece();
+  const double* taus = &m_rate_taus[std::size_t(o.rate)];
   double t = w * o.rate_mass;
   for (int j = 0; j < kRatePieces; ++j) {
-    const double h = j == 0 ? o.first_piece : rest;
+    const double h = taus[j + 1] - taus[j];
     const double r0 = q[j] + o.rate_floor, r1 = q[j + 1] + o.rate_floor;
     const bool sqrt_piece = j == 0 && o.sqrt_start;
     const double mass = sqrt_piece ? sqrt_piece_mass(r0, r1, h, 1.0) : 0.5 * h * (r0 + r1);
@@ -143,7 +187,8 @@ double EllipsoidalConnection::sample_rate_model(const Overlap& o, double w) cons
       t -= mass;
       continue;
     }
-    const double base = j == 0 ? o.lo : o.lo + o.first_piece + (j - 1) * rest;
+    const double base = taus[j];
+    if (!(h > 0.0)) return base;
     if (sqrt_piece) {
       // Bisection on y = sqrt(x / h): the piece's mass is monotone in y (its density >= 0).
       double ylo = 0.0, yhi = 1.0;

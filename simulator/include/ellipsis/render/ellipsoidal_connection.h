@@ -255,21 +255,18 @@ class EllipsoidalConnection {
     // dA/dtau times the integrand's fall with tau at kRateNodes taus of the overlap, piecewise
     // linear between them, the first piece rising as a square root where the section is born
     // inside the bin (and ending at the lowest vertex's tau where that comes first); the other
-    // pieces split the rest evenly.
-    std::int32_t rate = -1;  // the nodes in m_rates (-1: the tent's or the uniform density)
+    // pieces split the rest evenly, except that a vertex value inside it takes the node nearest
+    // to it (the rate's kinks are there).
+    std::int32_t rate = -1;  // the nodes in m_rates and m_rate_taus (-1: the tent's or uniform)
     bool sqrt_start = false;
-    double first_piece = 0;  // the first piece's width
-    double rate_floor = 0;   // added to every node: the uniform share
-    double rate_mass = 0;    // the model's integral over the overlap
-    // The width of each of the other pieces, which split the rest of the overlap evenly.
-    static double other_piece(double len, double first) {
-      return (len - first) / (kRatePieces - 1);
-    }
-    double other_piece() const { return other_piece(len, first_piece); }
+    double rate_floor = 0;  // added to every node: the uniform share
+    double rate_mass = 0;   // the model's integral over the overlap
   };
-  // Pieces of the measured-rate model per bin: 2 pieces made a bunny render's error larger than
-  // the tent's, 4 gained less than 8, 16 no more than 8.
-  static constexpr int kRatePieces = 8, kRateNodes = kRatePieces + 1;
+  // Pieces of the measured-rate model per bin. With even nodes 2 pieces made a bunny render's
+  // error larger than the tent's, 4 gained less than 8, 16 no more than 8. With nodes at the
+  // rate's kinks (rate_nodes), on the 32x32 bunny at 4 samples (seeds 1-4): 8 pieces 0.970 %,
+  // 12 0.952 %, 16 0.945 % (even nodes, 8: 0.998 %), for 0 / +2.1 / +4.4 % instructions.
+  static constexpr int kRatePieces = 12, kRateNodes = kRatePieces + 1;
   // The integrand's fall with tau, as a factor relative to tau_ref: the two segments to the foci
   // give 1 / (r1 r2)^2, and r1 r2 <= (tau / 2)^2, so (tau_ref / tau)^4. It shapes the measured
   // rates (ellipsoidal_connection_rates.cpp) and the exact-area pick weights (build_bins).
@@ -406,7 +403,8 @@ class EllipsoidalConnection {
   // the first time it is picked) into o, when its triangle has the model.
   void apply_rate_model(std::uint32_t j, Overlap* o);
   double rate_density(const Overlap& o, double tau) const;
-  static int rate_piece(const Overlap& o, double tau, double* f);
+  int rate_piece(const Overlap& o, double tau, double* f) const;
+  void rate_nodes(std::size_t i, double lo, double hi, double first, double* taus) const;
   double sample_rate_model(const Overlap& o, double w) const;
   std::uint32_t bin_begin(int k) const { return m_bin_cands[std::size_t(k - m_k0)]; }
   std::uint32_t bin_end(int k) const { return m_bin_cands[std::size_t(k - m_k0) + 1]; }
@@ -425,7 +423,8 @@ class EllipsoidalConnection {
   std::vector<std::uint32_t> m_bin_cands, m_fill;
   std::vector<double> m_bin_weight, m_bin_weight_all;  // with and without the visible shares
   std::vector<SectionSetup> m_setups;
-  std::vector<double> m_rates;  // the measured-rate nodes of the candidates picked so far
+  std::vector<double> m_rates;      // the measured-rate nodes of the candidates picked so far
+  std::vector<double> m_rate_taus;  // and their taus (kRateNodes each, increasing)
   // Two-level state (query_clusters): the candidate clusters, their range and state, the
   // callback, and the opened clusters' per-bin offsets into m_cands (after the cluster choices).
   bool m_clustered = false;
