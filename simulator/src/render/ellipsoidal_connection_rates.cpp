@@ -55,9 +55,9 @@ double sqrt_piece_mass(double r0, double r1, double h, double y) {
 // passes a vertex (its arcs change edges) and where it leaves an edge whose path length has its
 // minimum inside it (the arc on that side shrinks to a point): there it drops. Where such a
 // tau fell inside a piece the linear interpolation cut the corner: on the bunny, a triangle
-// whose top edge rises 0.03 mm of path length against 7 mm for the other two had its rate at its
-// peak at that edge's minimum and a sixteenth of it at the middle vertex 0.01 mm later, and with
-// the even nodes 0.6 mm apart its samples below the peak carried up to 2.5x its others (the
+// whose top edge rises 0.03 mm of path length against 7 mm for the other two had a rate 1.2 mm
+// below its middle vertex 17x the rate at it, rising up to that edge's minimum, and with the even
+// nodes 0.6 mm apart (falling there) its samples near the top carried up to 2.3x its others (the
 // 32x32 bench scene's worst bin at 4 samples; the same in each of the next four). The edges'
 // minima come first (the drops), then the vertex values (the kinks).
 void EllipsoidalConnection::rate_nodes(std::size_t i, double lo, double hi, double first,
