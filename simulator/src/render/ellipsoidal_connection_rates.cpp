@@ -22,6 +22,7 @@
 #include <array>
 #include <cmath>
 
+#include "ellipsis/geometry/path_length.h"
 #include "ellipsis/render/ellipsoidal_connection.h"
 
 namespace ellipsis {

@@ -255,8 +255,8 @@ class EllipsoidalConnection {
     // dA/dtau times the integrand's fall with tau at kRateNodes taus of the overlap, piecewise
     // linear between them, the first piece rising as a square root where the section is born
     // inside the bin (and ending at the lowest vertex's tau where that comes first); the other
-    // pieces split the rest evenly, except that a vertex value inside it takes the node nearest
-    // to it (the rate's kinks are there).
+    // pieces split the rest evenly, except that each of the rate's kinks inside it (an edge's
+    // minimum, a vertex value: rate_nodes) takes the node nearest to it.
     std::int32_t rate = -1;  // the nodes in m_rates and m_rate_taus (-1: the tent's or uniform)
     bool sqrt_start = false;
     double rate_floor = 0;  // added to every node: the uniform share
