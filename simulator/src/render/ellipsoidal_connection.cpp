@@ -626,8 +626,9 @@ double EllipsoidalConnection::pdf(int k, std::uint32_t id, const Vec3& x) {
   if (k < m_k0 || k > m_k1) return 0.0;
   for (std::uint32_t j = bin_begin(k); j < bin_end(k); ++j) {
     const Candidate& c = m_cands[j];
+    if (triangle(c.index) != id) continue;
     const double w = weight_of(bin_begin(k), j);
-    if (triangle(c.index) != id || !(w > 0.0)) continue;
+    if (!(w > 0.0)) continue;
     if (is_strip(c.index))  // its density by area given the triangle, times the pick's
       return strip_pdf(c.index, k, x) * (w / m_cands[bin_end(k) - 1].cdf);
     const double tau = m_foci.path_length(x);

@@ -75,22 +75,22 @@ void EllipsoidalConnection::rate_nodes(std::size_t i, double lo, double hi, doub
   for (int e = 0; e < 3; ++e)
     kinks[std::size_t(e)] = segment_path_length_min(m_foci.f1, m_foci.f2, *p[e], *p[(e + 1) % 3]);
   for (int v = 0; v < 3; ++v) kinks[std::size_t(3 + v)] = m_foci.path_length(*p[v]);
+  // Nearness is by value, so the nodes are sorted once, after every kink has taken its node.
   bool moved[kRateNodes] = {};
   for (const double v : kinks) {
     if (!(v > taus[1] + kKinkMargin * rest && v < hi - kKinkMargin * rest)) continue;
+    const auto near = [&](int n) { return std::abs(taus[n] - v) <= kKinkMargin * rest; };
+    bool there = false;  // a node is there already
+    for (int n = 1; n <= kRatePieces; ++n) there |= near(n);
+    if (there) continue;
     int best = -1;
-    for (int n = 1; n <= kRatePieces && best != -2; ++n)
-      if (std::abs(taus[n] - v) <= kKinkMargin * rest) best = -2;  // a node is there already
-    for (int n = 2; n < kRatePieces && best != -2; ++n)
+    for (int n = 2; n < kRatePieces; ++n)
       if (!moved[n] && (best < 0 || std::abs(taus[n] - v) < std::abs(taus[best] - v))) best = n;
     if (best < 0) continue;
     taus[best] = v;
     moved[best] = true;
-    std::sort(taus + 2, taus + kRatePieces);
-    // The moved nodes keep their marks through the sort: a moved node is one equal to a kink.
-    for (int n = 2; n < kRatePieces; ++n)
-      moved[n] = std::find(kinks.begin(), kinks.end(), taus[n]) != kinks.end();
   }
+  std::sort(taus + 2, taus + kRatePieces);
 }
 
 // Candidate j's nodes (triangle i = its index, bin k): measured the first time it is picked, so
