@@ -300,7 +300,7 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   // measured rates' nodes at their kinks, which helps the uniform allocation most again): plain
   // 1.12 % / 0.206, guide 1.07 % / 0.201, proportional 0.81 % / 0.470, guide + proportional
   // 0.70 % / 0.344, guide + deviation 0.63 % / 0.291: proportional alone now 0.72x plain (the
-  // bound was 0.7x until then).
+  // bound was 0.7x until then; now 0.75x).
   // docs/rendering.md "Sample allocation" has the full-size numbers.
   auto config = [](const std::string& keys) {
     return parse(low_res_bunny(16, "method: ellipsoidal, samples: 8" + keys, 320),
@@ -317,7 +317,7 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
       plain.rel_l2, plain.p999, guide.rel_l2, guide.p999, prop.rel_l2, prop.p999, both_prop.rel_l2,
       both_prop.p999, both.rel_l2, both.p999);
   EXPECT_LT(guide.rel_l2, 1.05 * plain.rel_l2);
-  EXPECT_LT(prop.rel_l2, 0.8 * plain.rel_l2);
+  EXPECT_LT(prop.rel_l2, 0.75 * plain.rel_l2);
   EXPECT_LT(both_prop.rel_l2, 0.95 * prop.rel_l2);
   EXPECT_LT(both_prop.p999, prop.p999);
   EXPECT_LT(both.rel_l2, 0.6 * plain.rel_l2);
