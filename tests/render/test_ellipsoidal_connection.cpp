@@ -555,5 +555,38 @@ TEST(ConnectionRates, ANearLevelTopEdgeKeepsTheWeightsNearTheArea) {
   EXPECT_LT(ws.largest, 1.25);
 }
 
+// A bunny triangle from the 32x32 bench scene (scan point 352, bin 122: one of its worst bins at
+// 4 samples), 1.9 cm across, 0.61 m from its confocal spot: its lowest vertex is its minimum, and
+// the piece below its middle vertex rises 0.51 mm of path length under an edge that dips 0.10 mm
+// below the tent's line between them (a fifth of the rise), while against its whole width (6.6
+// mm) the largest deficit (0.15 mm) leaves it on the tent (kRateBeta). Its first bin holds that
+// piece and the range's lowest millimetre. On the tent the samples there had a relative spread of
+// 0.097 and carried up to 1.56x the bin's mean weight; with the piece's bin on the measured rates
+// (kNearLevelDeficit) the spread is 0.018 and the largest 1.12x. The weights' mean is the exact
+// area in the bin.
+TEST(ConnectionRates, ANearLevelLowPieceKeepsTheWeightsNearTheArea) {
+  const std::vector<Vec3> v{Vec3(-0.112413942, -0.230263409, 0.554209784),
+                            Vec3(-0.100967692, -0.227066189, 0.548351616),
+                            Vec3(-0.096751175, -0.241085441, 0.554676324)};
+  const PathLengthBvh bvh = PathLengthBvh::from_mesh(v, {{0, 1, 2}});
+  const ConnectionMesh mesh(bvh);
+  EllipsoidalConnection conn(mesh);
+  const Vec3 f(-0.140625, -0.484375, 0.0);
+  const double tau0 = 1.21, dt = 0.005;  // the scene's bin 122
+  ASSERT_EQ(conn.query(f, f, tau0, dt, 0, 0), 1u);
+  conn.set_importance(0, 1.0, true);
+  conn.build();
+  const SectionSetup st = prepare_section(Foci(f, f), bvh.triangle(0));
+  const double area = area_below(st, tau0 + dt - 2.0 * st.h);
+  constexpr int kN = 200000;
+  const WeightStats ws = bin_weights(conn, 0, area, 17, kN);
+  std::printf("near-level low piece: area estimate %.5f, relative spread %.3f, largest %.2f\n",
+              ws.mean, ws.spread, ws.largest);
+  EXPECT_EQ(ws.failed, 0);
+  EXPECT_NEAR(ws.mean, 1.0, 5.0 * ws.spread / std::sqrt(double(kN)));
+  EXPECT_LT(ws.spread, 0.05);
+  EXPECT_LT(ws.largest, 1.3);
+}
+
 }  // namespace
 }  // namespace ellipsis

@@ -73,6 +73,15 @@ constexpr double kBetaGain = 2.0, kBetaMin = 0.02;
 // (docs/bench.md); 0.05 with kBetaGain 2 is the same threshold on the tent's relative deficit
 // (2.5 %). (With gain 2: 0.07 0.84 % in 1.78 s, 0.06 0.83 % in 1.80 s, 0.04 0.80 % in 1.89 s.)
 constexpr double kRateBeta = 0.05;
+// A tent's piece below (above) its middle vertex is nearly level where the deficit of the edge
+// between its lowest (highest) vertices is above this share of the piece's rise g1 - g0 (g2 -
+// g1): kRateBeta judges the deficits against the whole width, but the tent's density on a
+// narrow piece is off by the deficit against that piece (the edge dips below the level the
+// tent gives its vertices). Its bins over that piece take the measured rates: on the 32x32
+// bench scene (8 seeds) 4 samples 0.954 -> 0.915 % for +3.5 % instructions, 1 sample 2.433 ->
+// 2.306 % for +1.6 %; 0.05: 0.912 % for +3.9 %; 0.2: 0.936 %; the whole triangle on the
+// measured rates at 0.1: 0.912 % for +10.4 % (docs/bench.md, "2026-12-25 (evening)").
+constexpr double kNearLevelDeficit = 0.1;
 
 double distance_to(const Vec3& f, const Triangle& t) {
   return (closest_point_on_triangle(f, t) - f).norm();
@@ -188,11 +197,16 @@ void EllipsoidalConnection::model_triangle(std::size_t i, EdgeDeficits* deficits
   TriangleState& ts = m_tri[i];
   ts.use_tent = false;
   ts.rate_model = false;
+  ts.near_level_low = ts.near_level_high = false;
   ts.beta = 1.0;
   ts.strip = 0;
   if (!(ts.fine_model && ts.importance > 0.0 && ts.k_first <= ts.k_last)) return;
   model_tau(i, deficits);
   ts.rate_model = !ts.use_tent || ts.beta > kRateBeta;
+  if (ts.use_tent && !ts.rate_model) {
+    ts.near_level_low = deficits->d01 > kNearLevelDeficit * (ts.strip_g1 - ts.tent.g0);
+    ts.near_level_high = deficits->d12 > kNearLevelDeficit * (ts.tent.g2 - ts.strip_g1);
+  }
 }
 
 void EllipsoidalConnection::set_roulette(double share, double u) {

@@ -108,7 +108,12 @@ void EllipsoidalConnection::apply_rate_model(std::uint32_t j, Overlap* o) {
   // A tent triangle's first bin when its section is born below the tent's lowest vertex value:
   // the tent has nothing there and the area rises as a square root (one such sample of a
   // bunny triangle carried 44x its bin's value: the worst bin of a 64-sample render, 2.5x).
-  if (!ts.rate_model && !(ts.use_tent && born_inside)) return;
+  // And its bins over a nearly level piece (kNearLevelDeficit), where the tent's density is off
+  // by the dip of the piece's edge (a bunny triangle's first bin: relative spread of its
+  // samples' weights 0.097 on the tent, 0.018 on the rates; ConnectionRates tests).
+  const bool near_level =
+      (ts.near_level_low && lo < ts.strip_g1) || (ts.near_level_high && hi > ts.strip_g1);
+  if (!ts.rate_model && !(ts.use_tent && (born_inside || near_level))) return;
   if (c.rates < 0) {
     // The first piece's width: an even share of the overlap, or up to the lowest vertex's tau.
     const double even = len / kRatePieces;

@@ -298,8 +298,11 @@ class EllipsoidalConnection {
     bool use_tent = false;
     bool fine_model = false;  // set_importance's, kept for the tau model's deferred build
     // tau from the measured-rate model instead of the tent in every bin (a tent triangle takes
-    // it in its first bin only, where its section is born below the tent's lowest vertex)
+    // it in its first bin, where its section is born below the tent's lowest vertex, and in its
+    // bins over a nearly level piece: near_level_low below the middle vertex, near_level_high
+    // above it, kNearLevelDeficit)
     bool rate_model = false;
+    bool near_level_low = false, near_level_high = false;
     std::int32_t setup = -1;  // its SectionSetup in m_setups, once a sample needed it
     // Sampled by area in its strips (sample_strip): 1 where its path length rises along every
     // line of the strip parametrization (strip_fits), 0 where not, -1 until its first pick

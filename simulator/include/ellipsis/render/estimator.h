@@ -36,7 +36,7 @@ class EmbreeScene;
 // Revision of the estimators' sampling: bump it whenever a change alters what an estimator
 // produces for a given seed (its noise, not only its mean). Cached bench references carry it in
 // their identity, so a reference rendered by an older sampler is not reused.
-inline constexpr int kEstimatorRevision = 28;
+inline constexpr int kEstimatorRevision = 29;
 
 // Consecutive pairs [first_pair, first_pair + count) with one laser spot; rows of the film for
 // them are contiguous, `bins` doubles each.
