@@ -451,6 +451,19 @@ WeightStats bin_weights(EllipsoidalConnection& conn, int k, double area, std::ui
   return ws;
 }
 
+// A one-triangle connection's triangle at importance 1, built, and its weights in bin k against
+// `area` over kWeightSamples samples, printed under `what`.
+constexpr int kWeightSamples = 200000;
+WeightStats built_bin_weights(EllipsoidalConnection& conn, int k, double area, std::uint64_t seed,
+                              const char* what) {
+  conn.set_importance(0, 1.0, true);
+  conn.build();
+  const WeightStats ws = bin_weights(conn, k, area, seed, kWeightSamples);
+  std::printf("%s: area estimate %.5f of the area, relative spread %.3f, largest weight %.2f\n",
+              what, ws.mean, ws.spread, ws.largest);
+  return ws;
+}
+
 // The measured-rate model where a triangle's minimum lies on an edge just short of a vertex (the
 // case of a bunny render's worst bin at one sample): a triangle 2 cm across facing a confocal
 // focus 0.573 m away, the foot of the focus' perpendicular 1 mm outside its first edge and 1.5 mm
@@ -471,19 +484,14 @@ TEST(ConnectionRates, EdgeMinimumNearAVertexKeepsTheWeightsNearTheArea) {
   const Vec3 f(0, 0, 0);
   const double tau0 = 2.0 * z, dt = 0.002;  // the range is [2z + 1.7e-6, 2z + 7.4e-4]
   ASSERT_EQ(conn.query(f, f, tau0, dt, 0, 0), 1u);
-  conn.set_importance(0, 1.0, true);
-  conn.build();
-  const double area = bvh.triangle(0).area();
-  constexpr int kN = 200000;
-  const WeightStats ws = bin_weights(conn, 0, area, 5, kN);
+  const WeightStats ws =
+      built_bin_weights(conn, 0, bvh.triangle(0).area(), 5, "edge minimum near a vertex");
   EXPECT_EQ(ws.failed, 0);
-  std::printf("area estimate %.5f of the area, relative spread %.3f, largest weight %.2f\n",
-              ws.mean, ws.spread, ws.largest);
   // Measured: mean 1.0001, spread 0.122, largest 1.42 with the first piece ending at the vertex;
   // spread 0.342, largest 5.76 with the even first piece (sampler revision 19). (The far
   // triangle's cases above, a minimum 1e-4 below the vertex in a 4 cm range: their area
   // estimates' standard error 4.1e-8 -> 7.6e-10.)
-  EXPECT_NEAR(ws.mean, 1.0, 5.0 * ws.spread / std::sqrt(double(kN)));
+  EXPECT_NEAR(ws.mean, 1.0, 5.0 * ws.spread / std::sqrt(double(kWeightSamples)));
   EXPECT_LT(ws.spread, 0.2);
   EXPECT_LT(ws.largest, 3.0);
 }
@@ -509,16 +517,11 @@ TEST(ConnectionTent, ANearLevelLowestEdgeKeepsTheWeightsBelowG0Bounded) {
   ASSERT_GT(g0 - r.min, 5e-5);                        // a gap below the lowest vertex value
   const double dt = 0.004, tau0 = r.min - dt + 1e-5;  // bin 0 ends 10 um past the range's start
   ASSERT_EQ(conn.query(f, f, tau0, dt, 0, 1), 1u);
-  conn.set_importance(0, 1.0, true);
-  conn.build();
   const SectionSetup st = prepare_section(Foci(f, f), bvh.triangle(0));
   const double area =
       area_below(st, tau0 + 2.0 * dt - 2.0 * st.h) - area_below(st, tau0 + dt - 2.0 * st.h);
-  constexpr int kN = 200000;
-  const WeightStats ws = bin_weights(conn, 1, area, 9, kN);
-  std::printf("near-level lowest edge: area estimate %.5f, relative spread %.3f, largest %.2f\n",
-              ws.mean, ws.spread, ws.largest);
-  EXPECT_NEAR(ws.mean, 1.0, 5.0 * ws.spread / std::sqrt(double(kN)));
+  const WeightStats ws = built_bin_weights(conn, 1, area, 9, "near-level lowest edge");
+  EXPECT_NEAR(ws.mean, 1.0, 5.0 * ws.spread / std::sqrt(double(kWeightSamples)));
   EXPECT_LT(ws.largest, 5.0);
 }
 
@@ -542,16 +545,11 @@ TEST(ConnectionRates, ANearLevelTopEdgeKeepsTheWeightsNearTheArea) {
   const PathLengthRange r = path_length_range(f, f, bvh.triangle(0));
   const double dt = 0.005, tau0 = r.max - 0.003;  // bin 1 holds the range's top 3 mm
   ASSERT_EQ(conn.query(f, f, tau0 - dt, dt, 0, 1), 1u);
-  conn.set_importance(0, 1.0, true);
-  conn.build();
   const SectionSetup st = prepare_section(Foci(f, f), bvh.triangle(0));
   const double area = area_below(st, r.max + 1e-9) - area_below(st, tau0);
-  constexpr int kN = 200000;
-  const WeightStats ws = bin_weights(conn, 1, area, 13, kN);
-  std::printf("near-level top edge: area estimate %.5f, relative spread %.3f, largest %.2f\n",
-              ws.mean, ws.spread, ws.largest);
+  const WeightStats ws = built_bin_weights(conn, 1, area, 13, "near-level top edge");
   EXPECT_EQ(ws.failed, 0);
-  EXPECT_NEAR(ws.mean, 1.0, 5.0 * ws.spread / std::sqrt(double(kN)));
+  EXPECT_NEAR(ws.mean, 1.0, 5.0 * ws.spread / std::sqrt(double(kWeightSamples)));
   EXPECT_LT(ws.largest, 1.25);
 }
 
@@ -574,16 +572,11 @@ TEST(ConnectionRates, ANearLevelLowPieceKeepsTheWeightsNearTheArea) {
   const Vec3 f(-0.140625, -0.484375, 0.0);
   const double tau0 = 1.21, dt = 0.005;  // the scene's bin 122
   ASSERT_EQ(conn.query(f, f, tau0, dt, 0, 0), 1u);
-  conn.set_importance(0, 1.0, true);
-  conn.build();
   const SectionSetup st = prepare_section(Foci(f, f), bvh.triangle(0));
   const double area = area_below(st, tau0 + dt - 2.0 * st.h);
-  constexpr int kN = 200000;
-  const WeightStats ws = bin_weights(conn, 0, area, 17, kN);
-  std::printf("near-level low piece: area estimate %.5f, relative spread %.3f, largest %.2f\n",
-              ws.mean, ws.spread, ws.largest);
+  const WeightStats ws = built_bin_weights(conn, 0, area, 17, "near-level low piece");
   EXPECT_EQ(ws.failed, 0);
-  EXPECT_NEAR(ws.mean, 1.0, 5.0 * ws.spread / std::sqrt(double(kN)));
+  EXPECT_NEAR(ws.mean, 1.0, 5.0 * ws.spread / std::sqrt(double(kWeightSamples)));
   EXPECT_LT(ws.spread, 0.05);
   EXPECT_LT(ws.largest, 1.3);
 }
