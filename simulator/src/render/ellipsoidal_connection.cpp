@@ -78,9 +78,9 @@ constexpr double kRateBeta = 0.05;
 // g1): kRateBeta judges the deficits against the whole width, but the tent's density on a
 // narrow piece is off by the deficit against that piece (the edge dips below the level the
 // tent gives its vertices). Its bins over that piece take the measured rates: on the 32x32
-// bench scene (8 seeds) 4 samples 0.954 -> 0.915 % for +3.5 % instructions, 1 sample 2.433 ->
-// 2.306 % for +1.6 %; 0.05: 0.912 % for +3.9 %; 0.2: 0.936 %; the whole triangle on the
-// measured rates at 0.1: 0.912 % for +10.4 % (docs/bench.md, "2026-12-25 (evening)").
+// bench scene (8 seeds) 4 samples 0.954 -> 0.915 % for +3.1 % instructions, 1 sample 2.433 ->
+// 2.306 % for +1.1 %; 0.05: 0.912 % for ~0.4 % more; 0.2: 0.936 %; the whole triangle on the
+// measured rates at 0.1: 0.912 % for +10 % (docs/bench.md, "2026-12-25 (evening)").
 constexpr double kNearLevelDeficit = 0.1;
 
 double distance_to(const Vec3& f, const Triangle& t) {
@@ -203,10 +203,6 @@ void EllipsoidalConnection::model_triangle(std::size_t i, EdgeDeficits* deficits
   if (!(ts.fine_model && ts.importance > 0.0 && ts.k_first <= ts.k_last)) return;
   model_tau(i, deficits);
   ts.rate_model = !ts.use_tent || ts.beta > kRateBeta;
-  if (ts.use_tent && !ts.rate_model) {
-    ts.near_level_low = deficits->d01 > kNearLevelDeficit * (ts.strip_g1 - ts.tent.g0);
-    ts.near_level_high = deficits->d12 > kNearLevelDeficit * (ts.tent.g2 - ts.strip_g1);
-  }
 }
 
 void EllipsoidalConnection::set_roulette(double share, double u) {
@@ -304,12 +300,18 @@ void EllipsoidalConnection::model_tau(std::size_t i, EdgeDeficits* deficits) {
   // store-to-load forwarding that was an eighth of this function's time).
   const auto opposite = [&](int v) { return v == 0 ? e1 : (v == 1 ? e2 : e0); };
   const std::uint8_t order = vertex_order(d);
-  deficits->d01 = opposite((order >> 4) & 3);
-  deficits->d12 = opposite(order & 3);
+  const double d01 = opposite((order >> 4) & 3), d12 = opposite(order & 3);
+  deficits->d01 = d01;
+  deficits->d12 = d12;
   deficits->d02 = opposite((order >> 2) & 3);
   ts.strip_g1 = g1;
   ts.tent = Tent(g0, std::max(g0, g1 - kTentPeakShift * sum), g2);
   ts.beta = std::clamp(kBetaGain * worst / width, kBetaMin, 1.0);
+  // Judged here, with the deficits in registers (model_triangle reset both).
+  if (!(ts.beta > kRateBeta)) {
+    ts.near_level_low = d01 > kNearLevelDeficit * (g1 - g0);
+    ts.near_level_high = d12 > kNearLevelDeficit * (g2 - g1);
+  }
 }
 
 void EllipsoidalConnection::build() {
