@@ -303,8 +303,8 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
   // bound was 0.7x until then; 0.75x). Revision 29 (the nearly level pieces on the measured
   // rates, again most for the uniform allocation): plain 1.02 % / 0.206, guide 0.98 % / 0.201,
   // proportional 0.78 % / 0.470, guide + proportional 0.66 % / 0.344, guide + deviation 0.60 % /
-  // 0.292: proportional alone 0.76x plain, the default 0.59x (the bounds 0.8x and 0.65x: as the
-  // heavy tails go, a uniform allocation loses less).
+  // 0.292: proportional alone 0.76x plain (its bound 0.78x: as the heavy tails go, a uniform
+  // allocation loses less), the default 0.59x (its bound stays 0.6x).
   // docs/rendering.md "Sample allocation" has the full-size numbers.
   auto config = [](const std::string& keys) {
     return parse(low_res_bunny(16, "method: ellipsoidal, samples: 8" + keys, 320),
@@ -321,10 +321,10 @@ TEST(Ellipsoidal, AllocationAndVisibilityGuideReduceTheError) {
       plain.rel_l2, plain.p999, guide.rel_l2, guide.p999, prop.rel_l2, prop.p999, both_prop.rel_l2,
       both_prop.p999, both.rel_l2, both.p999);
   EXPECT_LT(guide.rel_l2, 1.05 * plain.rel_l2);
-  EXPECT_LT(prop.rel_l2, 0.8 * plain.rel_l2);
+  EXPECT_LT(prop.rel_l2, 0.78 * plain.rel_l2);
   EXPECT_LT(both_prop.rel_l2, 0.95 * prop.rel_l2);
   EXPECT_LT(both_prop.p999, prop.p999);
-  EXPECT_LT(both.rel_l2, 0.65 * plain.rel_l2);
+  EXPECT_LT(both.rel_l2, 0.6 * plain.rel_l2);
   // The deviation allocation: a lighter tail for at most a few percent of rel L2.
   EXPECT_LT(both.p999, 0.97 * both_prop.p999);
   EXPECT_LT(both.rel_l2, 1.1 * both_prop.rel_l2);
